@@ -2,9 +2,10 @@
 //! instantiates every function of `fmi2Functions.h` with these.
 
 use crate::ffi::{cstr, cstrs, guard, slice, slice_mut, unsupported, Handle};
-use crate::instance::{CallError, Instance, Snapshot, Spec};
+use crate::instance::{CallError, Instance, Snapshot};
 use crate::logger::{Fmi2LoggerFn, Logger, Sink, Status};
 use crate::model::Model;
+use crate::spec::SpecRef;
 use model_description::FmiVersion;
 use std::ffi::{c_char, c_int, c_void};
 
@@ -29,7 +30,7 @@ const ERROR: c_int = Status::Error as c_int;
 /// Pointers as the FMI 2.0 standard requires for `fmi2Instantiate`.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
-    spec: &'static Spec<M>,
+    spec: fn() -> SpecRef<M>,
     instance_name: *const c_char,
     fmu_type: c_int,
     guid: *const c_char,
@@ -39,6 +40,7 @@ pub unsafe fn instantiate<M: Model>(
     logging_on: c_int,
 ) -> Fmi2Component {
     let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let spec = spec();
         let sink = if functions.is_null() {
             Sink::None
         } else {
@@ -467,7 +469,7 @@ macro_rules! export_fmi2 {
                 visible: c_int,
                 logging: c_int,
             ) -> *mut c_void {
-                f::instantiate::<$M>($spec(), name, ty, guid, res, fns, visible, logging)
+                f::instantiate::<$M>($spec, name, ty, guid, res, fns, visible, logging)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeInstance(c: *mut c_void) {

@@ -3,9 +3,10 @@
 //! Execution, clocks, event mode and derivatives return fmi3Error with a log message.
 
 use crate::ffi::{cstr, cstrs, guard, slice, slice_mut, unsupported, Handle};
-use crate::instance::{CallError, Instance, Spec};
+use crate::instance::{CallError, Instance};
 use crate::logger::{Fmi3LogFn, Logger, Sink, Status};
 use crate::model::Model;
+use crate::spec::SpecRef;
 use model_description::{Causality, FmiVersion};
 use std::ffi::{c_char, c_int, c_void};
 
@@ -19,7 +20,7 @@ pub const FMI3_DEPENDENT: c_int = 5;
 /// Pointers as the FMI 3.0 standard requires for `fmi3InstantiateCoSimulation`.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate_co_simulation<M: Model>(
-    spec: &'static Spec<M>,
+    spec: fn() -> SpecRef<M>,
     instance_name: *const c_char,
     token: *const c_char,
     _resource_path: *const c_char,
@@ -34,6 +35,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     _intermediate_update: *mut c_void,
 ) -> Fmi3Instance {
     let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let spec = spec();
         let sink = match log_message {
             Some(f) => Sink::Fmi3(f, env),
             None => Sink::None,
@@ -351,7 +353,7 @@ pub unsafe fn get_number_of_variable_dependencies<M: Model>(
     })
 }
 
-fn dependencies<M: Model>(i: &Instance<M>, vr: u32) -> Result<&'static [u32], CallError> {
+fn dependencies<M: Model>(i: &Instance<M>, vr: u32) -> Result<&[u32], CallError> {
     match i.spec.table.entry(vr) {
         None => Err(CallError(format!("unknown value reference {vr}"))),
         Some(e) if e.var.causality == Causality::Output => Ok(&e.var.depends_on),
@@ -454,19 +456,7 @@ macro_rules! export_fmi3 {
                 iu: *mut c_void,
             ) -> *mut c_void {
                 f::instantiate_co_simulation::<$M>(
-                    $spec(),
-                    n,
-                    t,
-                    r,
-                    v,
-                    l,
-                    em,
-                    er,
-                    req,
-                    nreq,
-                    env,
-                    log,
-                    iu,
+                    $spec, n, t, r, v, l, em, er, req, nreq, env, log, iu,
                 )
             }
             #[no_mangle]

@@ -4,76 +4,12 @@
 
 use crate::logger::{Logger, Status};
 use crate::model::Model;
+use crate::spec::SpecRef;
 use crate::state::{StateReader, StateWriter};
-use crate::table::{Entry, Kind, ModelInfo, StepAccess, Table, TableBuilder};
+use crate::table::{Entry, Kind, StepAccess};
 use crate::values::Values;
-use model_description::{Causality, FmiVersion, ModelDescription, Variability};
+use model_description::{Causality, FmiVersion, Variability};
 use std::ffi::{CStr, CString};
-
-/// Everything about a model that is the same for all its instances: built once per process.
-pub struct Spec<M: Model> {
-    pub info: ModelInfo,
-    pub table: Table,
-    pub vars: M::Vars,
-    /// Description with its derived token.
-    pub description: ModelDescription,
-    pub xml2: CString,
-    pub xml3: CString,
-    pub token_hash: u64,
-}
-
-impl<M: Model> Spec<M> {
-    /// Declares the model's variables and derives its descriptions and token.
-    ///
-    /// # Panics
-    /// When the model's own declarations are inconsistent (a programming error caught by the
-    /// model's tests, never by input).
-    #[must_use]
-    pub fn new() -> Self {
-        let info = M::info();
-        let mut b = TableBuilder::new();
-        let vars = M::declare(&mut b);
-        let table = b.finish();
-        let mut description = table.model_description(&info, true);
-        description.token = description.derived_token();
-        let xml2 = description
-            .to_xml(FmiVersion::Fmi2)
-            .expect("model description must serialize as FMI 2.0");
-        let xml3 = description
-            .to_xml(FmiVersion::Fmi3)
-            .expect("model description must serialize as FMI 3.0");
-        let token_hash = description
-            .token
-            .bytes()
-            .fold(0xcbf29ce484222325u64, |h, b| {
-                (h ^ u64::from(b)).wrapping_mul(0x100000001b3)
-            });
-        Self {
-            info,
-            table,
-            vars,
-            xml2: CString::new(xml2).expect("XML has no NUL"),
-            xml3: CString::new(xml3).expect("XML has no NUL"),
-            description,
-            token_hash,
-        }
-    }
-
-    /// The `modelDescription.xml` text for a version.
-    #[must_use]
-    pub fn xml(&self, v: FmiVersion) -> &CStr {
-        match v {
-            FmiVersion::Fmi2 => &self.xml2,
-            FmiVersion::Fmi3 => &self.xml3,
-        }
-    }
-}
-
-impl<M: Model> Default for Spec<M> {
-    fn default() -> Self {
-        Self::new()
-    }
-}
 
 /// The standard's states, shared by FMI 2.0 (instantiated, initializationMode,
 /// slaveInitialized, terminated, error, fatal) and FMI 3.0 Co-Simulation without event mode.
@@ -127,7 +63,7 @@ pub struct Snapshot {
 const STATE_MAGIC: &[u8; 8] = b"MSPFMUS1";
 
 pub struct Instance<M: Model> {
-    pub spec: &'static Spec<M>,
+    pub spec: SpecRef<M>,
     pub mode: Mode,
     pub values: Values,
     model: Option<M>,
@@ -145,7 +81,7 @@ pub struct Instance<M: Model> {
 
 impl<M: Model> Instance<M> {
     #[must_use]
-    pub fn new(spec: &'static Spec<M>, log: Logger, version: FmiVersion) -> Self {
+    pub fn new(spec: SpecRef<M>, log: Logger, version: FmiVersion) -> Self {
         let values = Values::from_table(&spec.table);
         Self {
             spec,
@@ -173,7 +109,7 @@ impl<M: Model> Instance<M> {
         self.time
     }
 
-    fn entry(&self, vr: u32, kind: Kind) -> Result<&'static Entry, CallError> {
+    fn entry(&self, vr: u32, kind: Kind) -> Result<&Entry, CallError> {
         match self.spec.table.entry(vr) {
             None => err(format!(
                 "unknown value reference {vr} (the model has 0..={})",
@@ -393,6 +329,7 @@ impl<M: Model> Instance<M> {
             }
         }
         self.refresh(vrs, false)?;
+        let fast = &self.spec.table.fast;
         for (vr, o) in vrs.iter().zip(out.iter_mut()) {
             *o = load(&self.values, fast[*vr as usize].slot as usize);
         }

@@ -19,14 +19,16 @@ pub mod fmi3;
 mod instance;
 mod logger;
 mod model;
+mod spec;
 mod state;
 mod table;
 mod values;
 
-pub use instance::{CallError, CallResult, Instance, Mode, Snapshot, Spec};
+pub use instance::{CallError, CallResult, Instance, Mode, Snapshot};
 pub use logger::{Logger, Status};
 pub use model::{Model, ModelError};
 pub use model_description;
+pub use spec::{Spec, SpecCell, SpecRef};
 pub use state::{StateError, StateReader, StateWriter};
 pub use table::{
     si_base_unit, Bool, Entry, FastEntry, Int, Kind, ModelInfo, Real, StepAccess, Str, Table,
@@ -35,29 +37,41 @@ pub use table::{
 pub use values::Values;
 
 /// Exports a model as an FMI 2.0 + FMI 3.0 Co-Simulation shared library.
+///
+/// The library's description lives in a [`SpecCell`]: built by the first instance, freed with
+/// the last, so that loading and unloading the library any number of times leaks nothing.
 #[macro_export]
 macro_rules! export_fmu {
     ($M:ty) => {
-        /// The model's process-wide description, built on first use.
-        pub fn __fmu_spec() -> &'static $crate::Spec<$M> {
-            static SPEC: std::sync::OnceLock<$crate::Spec<$M>> = std::sync::OnceLock::new();
-            SPEC.get_or_init($crate::Spec::new)
+        /// The model's description and table, shared by its live instances.
+        pub static __FMU_SPEC: $crate::SpecCell<$M> = $crate::SpecCell::new();
+        /// A reference to the description, held by an instance until it is freed.
+        pub fn __fmu_spec() -> $crate::SpecRef<$M> {
+            __FMU_SPEC.acquire()
         }
         $crate::export_fmi2!($M, __fmu_spec);
         $crate::export_fmi3!($M, __fmu_spec);
-        /// `modelDescription.xml` for FMI `version` (2 or 3), or null; for the bundler.
+        /// `modelDescription.xml` for FMI `version` (2 or 3), or null; for the bundler. The
+        /// text is built on the first call and kept for the life of the process: a tool's
+        /// call, never an importer's.
         #[no_mangle]
         pub extern "C" fn fmu_export_model_description(
             version: std::ffi::c_int,
         ) -> *const std::ffi::c_char {
-            std::panic::catch_unwind(|| match version {
-                2 => __fmu_spec()
-                    .xml($crate::model_description::FmiVersion::Fmi2)
-                    .as_ptr(),
-                3 => __fmu_spec()
-                    .xml($crate::model_description::FmiVersion::Fmi3)
-                    .as_ptr(),
-                _ => std::ptr::null(),
+            static XML: std::sync::OnceLock<[std::ffi::CString; 2]> = std::sync::OnceLock::new();
+            std::panic::catch_unwind(|| {
+                let [x2, x3] = XML.get_or_init(|| {
+                    let spec = __fmu_spec();
+                    [
+                        spec.xml($crate::model_description::FmiVersion::Fmi2),
+                        spec.xml($crate::model_description::FmiVersion::Fmi3),
+                    ]
+                });
+                match version {
+                    2 => x2.as_ptr(),
+                    3 => x3.as_ptr(),
+                    _ => std::ptr::null(),
+                }
             })
             .unwrap_or(std::ptr::null())
         }
