@@ -30,14 +30,8 @@ pub enum ControllerError {
         /// The rejected step size, s.
         h: f64,
     },
-    /// A communication step that is not a whole number of sample periods (within 1e-9 relative).
-    StepNotMultiple {
-        /// The rejected step size, s.
-        h: f64,
-        /// The controller's sample period, s.
-        period: f64,
-    },
-    /// The communication point does not match the controller's sample clock.
+    /// The communication point is more than one sample away from the controller's sample
+    /// clock (or beyond 2⁵³ samples from the start).
     TimeMismatch {
         /// The master's communication point, s.
         t: f64,
@@ -72,16 +66,10 @@ impl fmt::Display for ControllerError {
             Self::NonPositiveStep { h } => {
                 write!(f, "communication step {h} s must be finite and > 0")
             }
-            Self::StepNotMultiple { h, period } => write!(
-                f,
-                "communication step {h} s is not a whole number of sample periods \
-                 (sample_period = {period} s; ratio {})",
-                h / period
-            ),
             Self::TimeMismatch { t, expected } => write!(
                 f,
-                "communication point {t} s does not match the controller's sample instant \
-                 {expected} s"
+                "communication point {t} s is out of step with the controller's sample clock \
+                 (next sample at {expected} s)"
             ),
             Self::NonFiniteInput { name, value } => {
                 write!(f, "input `{name}` is not finite ({value}); step refused")

@@ -252,6 +252,20 @@ impl Ladrc {
         )
     }
 
+    /// The virtual control U (eq. 33, 36–37) before the force limit.
+    #[inline]
+    fn law(&self, inputs: &Inputs) -> [f64; DOF] {
+        let mut u = [0.0; DOF];
+        for (i, ui) in u.iter_mut().enumerate() {
+            let y = inputs.pose[i];
+            let d = self.channels[i].deviation(y);
+            // r − z1 = (r − y) − (z1 − y): no cancellation of a large pose.
+            let u0 = self.kp * ((inputs.reference[i] - y) - d[0]) - self.kd * d[1];
+            *ui = (u0 - d[2]) / self.params.b0;
+        }
+        u
+    }
+
     /// Change the observer bandwidth (re-discretises; takes effect from the next sample).
     pub fn set_omega_o(&mut self, omega_o: f64) -> Result<(), ControllerError> {
         self.disc = self.discretise(omega_o, self.params.b0)?;
@@ -293,14 +307,7 @@ impl SampleLaw for Ladrc {
 
     #[inline]
     fn evaluate(&self, inputs: &Inputs) -> Sample {
-        let mut u = [0.0; DOF];
-        for (i, ui) in u.iter_mut().enumerate() {
-            let y = inputs.pose[i];
-            let d = self.channels[i].deviation(y);
-            // r − z1 = (r − y) − (z1 − y): no cancellation of a large pose.
-            let u0 = self.kp * ((inputs.reference[i] - y) - d[0]) - self.kd * d[1];
-            *ui = (u0 - d[2]) / self.params.b0;
-        }
+        let u = self.law(inputs);
         let (forces, saturated) =
             clamp_forces(&self.decoupling.leg_forces(&u), self.params.force_limit);
         let virtual_control = if saturated == 0 {
@@ -313,6 +320,10 @@ impl SampleLaw for Ladrc {
             virtual_control,
             saturated,
         }
+    }
+
+    fn demanded_forces(&self, inputs: &Inputs) -> [f64; DOF] {
+        self.decoupling.leg_forces(&self.law(inputs))
     }
 
     #[inline]

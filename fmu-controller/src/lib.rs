@@ -27,7 +27,7 @@ pub mod passive;
 pub mod pd;
 pub mod sampled;
 
-pub use clock::SampleClock;
+pub use clock::{SampleClock, StepPlan, TIME_TOLERANCE};
 pub use decoupling::Decoupling;
 pub use error::ControllerError;
 pub use eso::{Eso, EsoDiscretisation, EsoState, MeasurementHold};
@@ -39,4 +39,4 @@ pub use ladrc::{Ladrc, LadrcController, LadrcParams, LadrcState, LADRC_PARAMETER
 pub use noise::SensorNoise;
 pub use passive::{Passive, PassiveController, PassiveParams, PassiveState, PASSIVE_PARAMETERS};
 pub use pd::{Pd, PdController, PdParams, PdState, PD_PARAMETERS};
-pub use sampled::{ParamSpec, SampleLaw, Sampled, Snapshot, WordReader};
+pub use sampled::{ParamSpec, SampleLaw, Sampled, Saturation, Snapshot, WordReader};

@@ -171,6 +171,10 @@ impl SampleLaw for Passive {
         }
     }
 
+    fn demanded_forces(&self, inputs: &Inputs) -> [f64; DOF] {
+        (self.gain * Vector6::from(inputs.velocity)).into()
+    }
+
     fn advance(&mut self, _inputs: &Inputs, _applied: &Sample) {}
 
     fn state(&self) -> PassiveState {

@@ -175,6 +175,16 @@ impl Pd {
         (self.kp, self.kd)
     }
 
+    /// The virtual control U before the force limit.
+    #[inline]
+    fn law(&self, inputs: &Inputs) -> [f64; DOF] {
+        let mut u = [0.0; DOF];
+        for (i, ui) in u.iter_mut().enumerate() {
+            *ui = self.kp * (inputs.reference[i] - inputs.pose[i]) - self.kd * inputs.velocity[i];
+        }
+        u
+    }
+
     /// Change the control bandwidth.
     pub fn set_omega_c(&mut self, omega_c: f64) -> Result<(), ControllerError> {
         positive("omega_c", omega_c)?;
@@ -197,10 +207,7 @@ impl SampleLaw for Pd {
 
     #[inline]
     fn evaluate(&self, inputs: &Inputs) -> Sample {
-        let mut u = [0.0; DOF];
-        for (i, ui) in u.iter_mut().enumerate() {
-            *ui = self.kp * (inputs.reference[i] - inputs.pose[i]) - self.kd * inputs.velocity[i];
-        }
+        let u = self.law(inputs);
         let (forces, saturated) =
             clamp_forces(&self.decoupling.leg_forces(&u), self.params.force_limit);
         let virtual_control = if saturated == 0 {
@@ -213,6 +220,10 @@ impl SampleLaw for Pd {
             virtual_control,
             saturated,
         }
+    }
+
+    fn demanded_forces(&self, inputs: &Inputs) -> [f64; DOF] {
+        self.decoupling.leg_forces(&self.law(inputs))
     }
 
     fn advance(&mut self, _inputs: &Inputs, _applied: &Sample) {}

@@ -4,22 +4,34 @@
 //! (when samples happen). The semantics, identical for all controllers:
 //!
 //! * **Held inputs.** The master sets inputs at communication points; they are held until the
-//!   next ones are set. Samples fall at t_k = t_start + k·T, k an integer counter.
-//! * **Outputs at a communication point t = t_k** are u_k, computed by the law at once from the
-//!   inputs currently held and the state at t_k (direct feedthrough: the outputs depend on the
-//!   inputs, declared so in the model description). Setting an input or a tunable parameter
-//!   makes the next output read recompute u_k; nothing advances.
-//! * **`do_step(t, h)`** with h = n·T (within 1e-9 relative; anything else is an error and
-//!   changes nothing) runs the n samples k … k+n−1 of [t, t+h) with the inputs held: the first
-//!   one applies exactly the u_k that the outputs showed at t, each later one recomputes u from
-//!   the held inputs and the advanced state. The law's state is advanced with the *applied*
-//!   (force-limited) control. Afterwards k has grown by n and the outputs at t+h are
-//!   recomputed from whatever inputs the master sets at t+h.
+//!   next ones are set. Samples fall at t_k = t_start + k·T, k an integer counter; a
+//!   communication point within 1e-6·T of t_k counts as t_k ([`crate::clock`]).
+//! * **Outputs at a communication point that is a sample instant t_k** are u_k, computed by the
+//!   law at once from the inputs currently held and the state at t_k (direct feedthrough: the
+//!   outputs depend on the inputs, declared so in the model description). Setting an input or
+//!   a tunable parameter makes the next output read recompute u_k; nothing advances.
+//! * **Outputs at a communication point between samples** are the control of the last sample
+//!   taken, held (zero-order hold: it is what the actuators apply until the next sample).
+//!   Inputs set there are held for the samples of the next step; they do not change the
+//!   outputs, and neither does a tunable (it acts from the next sample).
+//! * **`do_step(t, h)`**, any finite h > 0, takes every sample from the one at t (if t is a
+//!   sample instant) through those strictly inside (t, t+h), all with the inputs held from t:
+//!   the sample at t applies exactly the u_k that the outputs showed, each later one recomputes
+//!   u from the held inputs and the advanced state. The law's state is advanced with the
+//!   *applied* (force-limited) control. A step with no sample inside (h ≪ T between two
+//!   samples, or the round-off sliver that ends within the tolerance before t_k) changes
+//!   nothing but the time. With h = n·T on integer time this is exactly the former
+//!   whole-samples rule, bit for bit.
 //! * A step refuses non-finite values of the inputs the law reads, before touching the state.
 //!
-//! The complete state — sample counter, held inputs, held output, the law's state and its
-//! tunable parameters — is a plain-data [`Snapshot`], restorable bit-exactly, and serialisable to
-//! bytes for FMI's serialized FMU state.
+//! The complete state — sample counter, whether the current point is a sample instant, held
+//! inputs, held output, the law's state and its tunable parameters — is a plain-data
+//! [`Snapshot`], restorable bit-exactly, and serialisable to bytes for FMI's serialized FMU
+//! state.
+//!
+//! Diagnostics: the first sample whose applied force hit the force limit is recorded
+//! ([`Sampled::first_saturation`]) for the FMU's one-time warning. It is a report about the
+//! run, not part of the state, so a restored snapshot does not erase it.
 //!
 //! Cost: one sample of the LADRC is a few hundred flops on stack arrays; nothing allocates
 //! except snapshot serialisation.
@@ -27,7 +39,7 @@
 use crate::noise::SensorNoise;
 use std::fmt::Debug;
 
-use crate::clock::SampleClock;
+use crate::clock::{SampleClock, StepPlan};
 use crate::error::ControllerError;
 use crate::io::{Inputs, Sample, DOF, INPUT_NAMES};
 
@@ -63,6 +75,9 @@ pub trait SampleLaw {
     /// u_k from the held inputs and the current state: forces after the force limit and the
     /// virtual control consistent with them. Pure.
     fn evaluate(&self, inputs: &Inputs) -> Sample;
+    /// The leg forces the law demands before the force limit, N (for the saturation
+    /// warning; off the hot path). Pure.
+    fn demanded_forces(&self, inputs: &Inputs) -> [f64; DOF];
     /// Take the sample at t_k (inputs) and advance the state to t_k+1 with `applied` held.
     fn advance(&mut self, inputs: &Inputs, applied: &Sample);
     /// The state, including tunable parameter values.
@@ -93,6 +108,9 @@ pub struct Snapshot<S> {
     pub output: Sample,
     /// Whether `output` is u_k for the held inputs.
     pub output_fresh: bool,
+    /// Whether the current communication point is the sample instant t_k (otherwise it lies
+    /// between samples and `output` is the held control of sample k−1).
+    pub at_sample: bool,
     /// The law's state.
     pub law: S,
 }
@@ -148,7 +166,8 @@ pub fn write_f64s(out: &mut Vec<u64>, xs: &[f64]) {
     out.extend(xs.iter().map(|x| x.to_bits()));
 }
 
-const MAGIC: u64 = u64::from_le_bytes(*b"FMUCTRL1");
+/// Format tag of serialized snapshots (version 2: with the sample-instant flag).
+const MAGIC: u64 = u64::from_le_bytes(*b"FMUCTRL2");
 
 /// FNV-1a hash of the model name, tagging serialized snapshots.
 fn tag(name: &str) -> u64 {
@@ -169,6 +188,7 @@ impl<S: Copy + PartialEq + Debug> Snapshot<S> {
         write_f64s(&mut w, &self.output.virtual_control);
         w.push(u64::from(self.output.saturated));
         w.push(u64::from(self.output_fresh));
+        w.push(u64::from(self.at_sample));
         L::write_state(&self.law, &mut w);
         w[2] = w.len() as u64;
         w.iter().flat_map(|x| x.to_le_bytes()).collect()
@@ -214,11 +234,8 @@ impl<S: Copy + PartialEq + Debug> Snapshot<S> {
         let virtual_control = r.f64s()?;
         let saturated = u8::try_from(r.word()?)
             .map_err(|_| ControllerError::Snapshot("bad saturation mask".into()))?;
-        let output_fresh = match r.word()? {
-            0 => false,
-            1 => true,
-            _ => return Err(ControllerError::Snapshot("bad flag".into())),
-        };
+        let output_fresh = flag(r.word()?)?;
+        let at_sample = flag(r.word()?)?;
         let law = L::read_state(&mut r)?;
         if !r.is_empty() {
             return Err(ControllerError::Snapshot("trailing data".into()));
@@ -232,9 +249,33 @@ impl<S: Copy + PartialEq + Debug> Snapshot<S> {
                 saturated,
             },
             output_fresh,
+            at_sample,
             law,
         })
     }
+}
+
+fn flag(w: u64) -> Result<bool, ControllerError> {
+    match w {
+        0 => Ok(false),
+        1 => Ok(true),
+        _ => Err(ControllerError::Snapshot("bad flag".into())),
+    }
+}
+
+/// The first sample whose applied force hit the force limit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Saturation {
+    /// Sample index k.
+    pub sample: u64,
+    /// Sample instant t_k, s.
+    pub time: f64,
+    /// Leg number, 1…6 (the lowest one at its limit).
+    pub leg: usize,
+    /// Force the law demanded on that leg, N.
+    pub demanded: f64,
+    /// Force applied (±`force_limit`), N.
+    pub applied: f64,
 }
 
 /// A sampled-data controller: a [`SampleLaw`] driven by the sample clock with held inputs and
@@ -246,8 +287,12 @@ pub struct Sampled<L: SampleLaw> {
     inputs: Inputs,
     output: Sample,
     output_fresh: bool,
+    /// The current communication point is the sample instant t_k (module docs).
+    at_sample: bool,
     /// Measurement noise added to the pose inputs at each sample (a fixed setting).
     noise: Option<SensorNoise>,
+    /// Diagnostic, not state: the first saturated sample of the run.
+    first_saturation: Option<Saturation>,
 }
 
 impl<L: SampleLaw> Sampled<L> {
@@ -260,7 +305,9 @@ impl<L: SampleLaw> Sampled<L> {
             inputs: Inputs::default(),
             output: Sample::default(),
             output_fresh: false,
+            at_sample: true,
             noise: None,
+            first_saturation: None,
         })
     }
 
@@ -299,10 +346,24 @@ impl<L: SampleLaw> Sampled<L> {
         &self.clock
     }
 
-    /// Current sample instant t_k, s.
+    /// Instant t_k of the next sample to take, s.
     #[must_use]
     pub fn time(&self) -> f64 {
         self.clock.time()
+    }
+
+    /// Whether the current communication point is the sample instant t_k (the outputs are
+    /// then u_k of the held inputs; otherwise they hold the last sample's control).
+    #[must_use]
+    pub fn at_sample(&self) -> bool {
+        self.at_sample
+    }
+
+    /// The first sample of the run whose applied force hit the force limit (cleared by
+    /// [`Sampled::reset`] only).
+    #[must_use]
+    pub fn first_saturation(&self) -> Option<&Saturation> {
+        self.first_saturation.as_ref()
     }
 
     /// The held inputs.
@@ -336,9 +397,10 @@ impl<L: SampleLaw> Sampled<L> {
         self.set_input(i, value)
     }
 
-    /// u_k at the current sample for the held inputs (computed on first read, then held).
+    /// The outputs: at a sample instant, u_k for the held inputs (computed on first read, then
+    /// held); between samples, the control of the last sample taken.
     pub fn outputs(&mut self) -> &Sample {
-        if !self.output_fresh {
+        if self.at_sample && !self.output_fresh {
             self.output = self.law.evaluate(&self.measured(self.clock.index()));
             self.output_fresh = true;
         }
@@ -350,9 +412,14 @@ impl<L: SampleLaw> Sampled<L> {
         self.outputs().forces
     }
 
-    /// Run the communication step [t, t+h): n = h/T samples with the inputs held. Returns n.
+    /// Run the communication step [t, t+h), any h > 0 (module docs): takes the samples at
+    /// and after t before t+h, with the inputs held. Returns how many. Refuses (changing
+    /// nothing) h ≤ 0, a `t` out of step with the clock, a non-finite input the law reads.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<u64, ControllerError> {
-        let n = self.clock.samples_in_step(t, h)?;
+        let StepPlan {
+            samples: n,
+            ends_on_sample,
+        } = self.clock.plan_step(t, h)?;
         for &i in L::INPUTS {
             let v = self.inputs.get(i).unwrap_or(f64::NAN);
             if !v.is_finite() {
@@ -362,19 +429,53 @@ impl<L: SampleLaw> Sampled<L> {
                 });
             }
         }
-        let first = *self.outputs();
-        let k0 = self.clock.index();
-        self.law.advance(&self.measured(k0), &first);
-        for i in 1..n {
-            let y = self.measured(k0 + i);
-            self.output = self.law.evaluate(&y);
-            self.law.advance(&y, &self.output);
+        if n > 0 {
+            let k0 = self.clock.index();
+            // At a sample instant the first sample applies exactly the u_k the outputs showed
+            // (computed now if nobody read them); from between samples it is computed here.
+            let y = self.measured(k0);
+            let first = if self.at_sample {
+                *self.outputs()
+            } else {
+                self.law.evaluate(&y)
+            };
+            self.note_saturation(k0, &y, &first);
+            self.law.advance(&y, &first);
+            self.output = first;
+            for i in 1..n {
+                let y = self.measured(k0 + i);
+                let u = self.law.evaluate(&y);
+                self.note_saturation(k0 + i, &y, &u);
+                self.law.advance(&y, &u);
+                self.output = u;
+            }
+            self.clock.advance(n);
         }
-        self.clock.advance(n);
-        // `output` now holds the control applied during the step's last sample; the outputs
-        // at t+h are recomputed on the next read.
+        // `output` holds the control applied during the last sample taken: the outputs between
+        // samples; at a sample instant the next read recomputes u_k from the inputs set then.
         self.output_fresh = false;
+        self.at_sample = ends_on_sample;
         Ok(n)
+    }
+
+    /// Records the first saturated sample (one byte test per sample otherwise).
+    #[inline]
+    fn note_saturation(&mut self, k: u64, y: &Inputs, applied: &Sample) {
+        if applied.saturated != 0 && self.first_saturation.is_none() {
+            self.record_saturation(k, y, applied);
+        }
+    }
+
+    #[cold]
+    fn record_saturation(&mut self, k: u64, y: &Inputs, applied: &Sample) {
+        let i = applied.saturated.trailing_zeros() as usize;
+        self.first_saturation = Some(Saturation {
+            sample: k,
+            time: self.clock.time_of(k),
+            leg: i + 1,
+            demanded: self.law.demanded_forces(y)[i],
+            applied: applied.forces[i],
+        });
     }
 
     /// Value of a controller-specific parameter.
@@ -398,6 +499,7 @@ impl<L: SampleLaw> Sampled<L> {
             inputs: self.inputs,
             output: self.output,
             output_fresh: self.output_fresh,
+            at_sample: self.at_sample,
             law: self.law.state(),
         }
     }
@@ -409,6 +511,7 @@ impl<L: SampleLaw> Sampled<L> {
         self.inputs = s.inputs;
         self.output = s.output;
         self.output_fresh = s.output_fresh;
+        self.at_sample = s.at_sample;
         Ok(())
     }
 
@@ -431,5 +534,7 @@ impl<L: SampleLaw> Sampled<L> {
         self.inputs = Inputs::default();
         self.output = Sample::default();
         self.output_fresh = false;
+        self.at_sample = true;
+        self.first_saturation = None;
     }
 }

@@ -119,24 +119,27 @@ fn a_step_of_n_samples_equals_n_steps_of_one_sample() {
 }
 
 #[test]
-fn bad_steps_are_rejected_and_leave_the_state_alone() {
+fn any_step_is_accepted_and_bad_ones_leave_the_state_alone() {
     let mut c = ladrc(LadrcParams::default());
     c.set_inputs(&inputs_with_pose([1e-4; DOF]));
     c.do_step(0.0, T).unwrap();
+    // 1.5 samples from t_1: sample 1 at the start, sample 2 inside; 2.5·T is between samples
+    let mut d = c.clone();
+    assert_eq!(d.do_step(T, 1.5 * T).unwrap(), 2);
+    assert!(!d.at_sample());
+    assert_eq!(d.clock().index(), 3);
+    // a step just short of a whole number of samples, within the tolerance: that many
+    let mut d = c.clone();
+    assert_eq!(d.do_step(T, 3.0 * T * (1.0 - 1e-7)).unwrap(), 3);
+    assert!(d.at_sample());
     let before = c.snapshot();
-    let err = c.do_step(T, 1.5 * T).unwrap_err();
-    assert!(matches!(err, ControllerError::StepNotMultiple { .. }));
-    assert!(err.to_string().contains("sample_period"), "{err}");
-    assert!(c.do_step(T, 2.0 * T * (1.0 + 1e-7)).is_err());
     assert!(c.do_step(T, 0.0).is_err());
     assert!(c.do_step(T, -T).is_err());
+    assert!(c.do_step(T, f64::NAN).is_err());
     assert!(matches!(
         c.do_step(5.0 * T, T),
         Err(ControllerError::TimeMismatch { .. })
     ));
-    // within 1e-9 relative is a whole number of samples
-    let mut d = c.clone();
-    assert_eq!(d.do_step(T, 3.0 * T * (1.0 + 5e-10)).unwrap(), 3);
     // a non-finite input is refused before it reaches the observer
     c.set_input_by_name("payload_ry", f64::NAN).unwrap();
     let err = c.do_step(T, T).unwrap_err();
@@ -479,7 +482,7 @@ fn pd_law_and_limits() {
     assert!(s.is_saturated());
     assert!(s.forces.iter().all(|f| f.abs() <= 0.5));
     c.do_step(0.0, 5.0 * T).unwrap();
-    assert!(c.do_step(5.0 * T, 0.7 * T).is_err());
+    assert_eq!(c.do_step(5.0 * T, 0.7 * T).unwrap(), 1);
 }
 
 #[test]
