@@ -19,6 +19,7 @@ const FMU_PACKAGES: &[&str] = &[
     "fmu-controller-pd",
     "fmu-controller-passive",
     "spacecraft-disturbance",
+    "spacecraft-bus",
 ];
 
 fn main() -> ExitCode {

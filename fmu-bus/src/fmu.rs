@@ -1,0 +1,301 @@
+//! The FMI wrapper: the variables of the README's tables over the [`Bus`] core.
+
+use crate::body::{Bus, Loads, Wrench};
+use crate::params::{BusParams, InitialState, EXT_COUNT};
+use crate::state;
+use fmu_export::{
+    export_fmu, Logger, Model, ModelError, ModelInfo, Real, StateReader, StateWriter,
+    TableBuilder, Values, Var,
+};
+use nalgebra::{Matrix3, Vector3};
+
+const POSE: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
+const VEL: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
+const ACC: [&str; 6] = ["ax", "ay", "az", "dwx", "dwy", "dwz"];
+const WRENCH: [&str; 6] = ["fx", "fy", "fz", "tx", "ty", "tz"];
+const XYZ: [&str; 3] = ["x", "y", "z"];
+
+fn unit(i: usize, lin: &str, ang: &str) -> String {
+    if i < 3 { lin } else { ang }.to_string()
+}
+
+/// Handles of all variables.
+#[derive(Clone)]
+pub struct Vars {
+    reaction: [Real; 6],
+    ext: [[Real; 6]; EXT_COUNT],
+    base_pose: [Real; 6],
+    base_vel: [Real; 6],
+    base_acc: [Real; 6],
+    bus_pose: [Real; 6],
+    bus_vel: [Real; 6],
+    bus_acc: [Real; 6],
+    momentum: [Real; 6],
+    energy: Real,
+    mass: Real,
+    inertia: [Real; 6],
+    com: [Real; 3],
+    mount: [Real; 6],
+    ext_point: [[Real; 3]; EXT_COUNT],
+    init_pose: [Real; 6],
+    init_vel: [Real; 6],
+    max_internal_step: Real,
+}
+
+pub struct SpacecraftBus {
+    vars: Vars,
+    bus: Bus,
+    loads: Loads,
+}
+
+impl SpacecraftBus {
+    /// The dynamics core (for Rust-side tests).
+    #[must_use]
+    pub fn bus(&self) -> &Bus {
+        &self.bus
+    }
+
+    fn read_loads(&mut self, v: &Values) {
+        let vs = &self.vars;
+        self.loads.reaction = Wrench::from_six(&v.six(&vs.reaction));
+        for k in 0..EXT_COUNT {
+            self.loads.ext[k] = Wrench::from_six(&v.six(&vs.ext[k]));
+        }
+    }
+
+    fn write_state_outputs(&self, v: &mut Values) {
+        let vs = &self.vars;
+        let b = &self.bus;
+        v.set_six(&vs.base_pose, &b.base_pose());
+        v.set_six(&vs.base_vel, &b.base_velocity());
+        v.set_six(&vs.bus_pose, &b.com_pose());
+        v.set_six(&vs.bus_vel, &b.com_velocity());
+        let (p, h) = (b.linear_momentum(), b.angular_momentum());
+        v.set_six(&vs.momentum, &[p.x, p.y, p.z, h.x, h.y, h.z]);
+        v[vs.energy] = b.kinetic_energy();
+    }
+}
+
+fn declare_inputs(t: &mut TableBuilder) -> ([Real; 6], [[Real; 6]; EXT_COUNT]) {
+    let reaction = std::array::from_fn(|i| {
+        t.real(
+            Var::input(&format!("base_reaction_{}", WRENCH[i]), 0.0)
+                .unit(&unit(i, "N", "N.m"))
+                .describe("Wrench of the platform's legs on its base (the plant's output): components in O, torque about B's origin"),
+        )
+    });
+    let ext = std::array::from_fn(|k| {
+        std::array::from_fn(|i| {
+            t.real(
+                Var::input(&format!("ext{}_{}", k + 1, WRENCH[i]), 0.0)
+                    .unit(&unit(i, "N", "N.m"))
+                    .describe(&format!(
+                        "External wrench {}: force at the point ext{}_point_* and a torque; components in the bus frame S",
+                        k + 1,
+                        k + 1
+                    )),
+            )
+        })
+    });
+    (reaction, ext)
+}
+
+/// Six outputs `{prefix}_{names[i]}`; with `deps`, direct feedthrough from those inputs.
+fn six_out(
+    t: &mut TableBuilder,
+    prefix: &str,
+    names: &[&str; 6],
+    units: (&str, &str),
+    deps: &[u32],
+    text: &str,
+) -> [Real; 6] {
+    std::array::from_fn(|i| {
+        t.real(
+            Var::output(&format!("{prefix}_{}", names[i]))
+                .unit(&unit(i, units.0, units.1))
+                .depends_on(deps)
+                .describe(text),
+        )
+    })
+}
+
+fn param(t: &mut TableBuilder, name: &str, start: f64, u: &str, text: &str) -> Real {
+    t.real(Var::parameter(name, start).unit(u).describe(text))
+}
+
+fn declare_parameters(t: &mut TableBuilder) -> ([Real; 6], [Real; 3], [Real; 6]) {
+    let d = BusParams::default();
+    let inertia = {
+        let names = ["xx", "yy", "zz", "xy", "xz", "yz"];
+        let idx = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
+        std::array::from_fn(|i| {
+            param(
+                t,
+                &format!("inertia_{}", names[i]),
+                d.inertia[idx[i]],
+                "kg.m2",
+                "Inertia tensor about the centre of mass, components in S (products are tensor entries, I_xy = -integral of x y dm)",
+            )
+        })
+    };
+    let com = std::array::from_fn(|i| {
+        param(t, &format!("com_{}", XYZ[i]), d.com[i], "m", "Centre of mass in the bus frame S")
+    });
+    let mount = std::array::from_fn(|i| {
+        if i < 3 {
+            param(t, &format!("mount_{}", XYZ[i]), d.mount_position[i], "m", "Origin of the platform's base frame B in the bus frame S")
+        } else {
+            param(t, &format!("mount_r{}", XYZ[i - 3]), d.mount_rotation[i - 3], "rad", "Rotation vector of B's attitude relative to S (takes S's axes to B's)")
+        }
+    });
+    (inertia, com, mount)
+}
+
+impl Model for SpacecraftBus {
+    type Vars = Vars;
+
+    fn info() -> ModelInfo {
+        ModelInfo {
+            model_name: "SpacecraftBus",
+            model_identifier: "SpacecraftBus",
+            description: "Free rigid spacecraft bus carrying the Stewart platform: full inertia tensor, Euler's equations, RK4; takes the platform's base reaction and external wrenches, gives the base motion at the mount",
+            version: env!("CARGO_PKG_VERSION"),
+            default_start_time: 0.0,
+            default_stop_time: 1.0,
+            default_step_size: 1e-4,
+            can_handle_variable_communication_step_size: true,
+            log_categories: &[],
+        }
+    }
+
+    fn declare(t: &mut TableBuilder) -> Vars {
+        let (reaction, ext) = declare_inputs(t);
+        let all: Vec<u32> = reaction
+            .iter()
+            .chain(ext.iter().flatten())
+            .map(|r| r.vr)
+            .collect();
+        let base_pose = six_out(t, "base", &POSE, ("m", "rad"), &[], "Pose deviation of the platform's base frame B from nominal (origin in O; rotation vector of its attitude)");
+        let base_vel = six_out(t, "base", &VEL, ("m/s", "rad/s"), &[], "Velocity of B's origin and angular velocity, components in O");
+        let base_acc = six_out(t, "base", &ACC, ("m/s2", "rad/s2"), &all, "Inertial acceleration of B's origin and angular acceleration, components in O (depends directly on every wrench input)");
+        let bus_pose = six_out(t, "bus", &POSE, ("m", "rad"), &[], "Bus centre of mass in O; rotation vector of the bus frame S's attitude in O");
+        let bus_vel = six_out(t, "bus", &VEL, ("m/s", "rad/s"), &[], "Bus centre-of-mass velocity and angular velocity, components in O");
+        let bus_acc = six_out(t, "bus", &ACC, ("m/s2", "rad/s2"), &all, "Bus centre-of-mass acceleration and angular acceleration, components in O (depends directly on every wrench input)");
+        let momentum = std::array::from_fn(|i| {
+            let n = ["px", "py", "pz", "hx", "hy", "hz"][i];
+            t.real(
+                Var::output(&format!("bus_{n}"))
+                    .unit(&unit(i, "kg.m/s", "kg.m2/s"))
+                    .describe("Bus linear momentum; angular momentum about O's origin; components in O"),
+            )
+        });
+        let energy = t.real(Var::output("bus_kinetic_energy").unit("J").describe("Bus kinetic energy"));
+        let d = BusParams::default();
+        let mass = t.real(Var::parameter("mass", d.mass).unit("kg").min(0.0).describe("Bus mass"));
+        let (inertia, com, mount) = declare_parameters(t);
+        let ext_point = std::array::from_fn(|k| {
+            std::array::from_fn(|i| {
+                param(t, &format!("ext{}_point_{}", k + 1, XYZ[i]), 0.0, "m", "Point of application of external force k, in the bus frame S")
+            })
+        });
+        let init_pose = std::array::from_fn(|i| {
+            param(t, &format!("init_{}", POSE[i]), 0.0, &unit(i, "m", "rad"), "Initial pose deviation of B from nominal (the nominal B is O)")
+        });
+        let init_vel = std::array::from_fn(|i| {
+            param(t, &format!("init_{}", VEL[i]), 0.0, &unit(i, "m/s", "rad/s"), "Initial bus centre-of-mass velocity and angular velocity, in O")
+        });
+        let max_internal_step = t.real(
+            Var::parameter("max_internal_step", d.max_internal_step)
+                .unit("s")
+                .min(0.0)
+                .describe("Longest internal RK4 step"),
+        );
+        Vars {
+            reaction,
+            ext,
+            base_pose,
+            base_vel,
+            base_acc,
+            bus_pose,
+            bus_vel,
+            bus_acc,
+            momentum,
+            energy,
+            mass,
+            inertia,
+            com,
+            mount,
+            ext_point,
+            init_pose,
+            init_vel,
+            max_internal_step,
+        }
+    }
+
+    fn initialize(vars: &Vars, v: &Values, t0: f64, _log: &mut Logger) -> Result<Self, ModelError> {
+        let p = read_params(vars, v);
+        p.validate().map_err(|e| ModelError::new(e.to_string()))?;
+        let mut m = Self {
+            vars: vars.clone(),
+            bus: Bus::new(&p, t0),
+            loads: Loads::default(),
+        };
+        m.read_loads(v);
+        Ok(m)
+    }
+
+    fn update_outputs(&mut self, v: &mut Values) {
+        self.read_loads(v);
+        self.write_state_outputs(v);
+        let acc = self.bus.acceleration(&self.loads);
+        let vs = &self.vars;
+        v.set_six(&vs.base_acc, &self.bus.base_acceleration(&acc));
+        let (a, al) = (acc.linear, acc.angular);
+        v.set_six(&vs.bus_acc, &[a.x, a.y, a.z, al.x, al.y, al.z]);
+    }
+
+    fn update_state_outputs(&mut self, v: &mut Values) {
+        self.write_state_outputs(v);
+    }
+
+    fn do_step(&mut self, v: &mut Values, _t: f64, h: f64, _log: &mut Logger) -> Result<(), ModelError> {
+        self.read_loads(v);
+        self.bus
+            .step(&self.loads, h)
+            .map_err(|e| ModelError::new(e.to_string()))
+    }
+
+    fn save_state(&self, w: &mut StateWriter) {
+        w.bytes(&state::to_bytes(self.bus.state()));
+    }
+
+    fn load_state(&mut self, r: &mut StateReader) -> Result<(), ModelError> {
+        let s = state::from_bytes(r.bytes()?).map_err(ModelError::new)?;
+        self.bus.set_state(s);
+        Ok(())
+    }
+}
+
+fn read_params(vs: &Vars, v: &Values) -> BusParams {
+    let i = v.six(&vs.inertia);
+    let three = |h: &[Real; 3]| Vector3::new(v[h[0]], v[h[1]], v[h[2]]);
+    let m = v.six(&vs.mount);
+    let (ip, iv) = (v.six(&vs.init_pose), v.six(&vs.init_vel));
+    BusParams {
+        mass: v[vs.mass],
+        inertia: Matrix3::new(i[0], i[3], i[4], i[3], i[1], i[5], i[4], i[5], i[2]),
+        com: three(&vs.com),
+        mount_position: Vector3::new(m[0], m[1], m[2]),
+        mount_rotation: Vector3::new(m[3], m[4], m[5]),
+        ext_point: std::array::from_fn(|k| three(&vs.ext_point[k])),
+        initial: InitialState {
+            base_position: Vector3::new(ip[0], ip[1], ip[2]),
+            base_rotation: Vector3::new(ip[3], ip[4], ip[5]),
+            com_velocity: Vector3::new(iv[0], iv[1], iv[2]),
+            angular_velocity: Vector3::new(iv[3], iv[4], iv[5]),
+        },
+        max_internal_step: v[vs.max_internal_step],
+    }
+}
+
+export_fmu!(SpacecraftBus);
