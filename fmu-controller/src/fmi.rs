@@ -250,6 +250,11 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
         Ok(())
     }
 
+    /// One law sample per `sample_period`: the layer bounds the samples of one doStep.
+    fn internal_steps(&self, h: f64) -> Option<fmu_export::InternalSteps> {
+        Some(fmu_export::InternalSteps::of(h, "sample_period", self.ctrl.clock().period()))
+    }
+
     fn save_state(&self, w: &mut StateWriter) {
         w.bytes(&self.ctrl.serialize_state());
     }

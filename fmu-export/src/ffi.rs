@@ -100,7 +100,22 @@ pub unsafe fn guard<M: Model>(
     }
 }
 
-/// A C array as a slice; null is accepted only for zero length.
+/// The most elements one call accepts in an array argument (value references, values, log
+/// categories): a larger count is refused before anything is read, so a wrong count costs no
+/// time. Ten thousand times the largest FMU's variable count.
+pub const MAX_ARRAY_LEN: usize = 1 << 20;
+
+fn check_len(n: usize, what: &str) -> Result<(), CallError> {
+    if n > MAX_ARRAY_LEN {
+        return Err(CallError(format!(
+            "{what} has {n} elements, more than the {MAX_ARRAY_LEN} one call accepts"
+        )));
+    }
+    Ok(())
+}
+
+/// A C array as a slice; null is accepted only for zero length, and at most
+/// [`MAX_ARRAY_LEN`] elements.
 ///
 /// # Safety
 /// `p` must point at `n` valid elements when not null.
@@ -108,6 +123,7 @@ pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T],
     if n == 0 {
         return Ok(&[]);
     }
+    check_len(n, what)?;
     if p.is_null() {
         return Err(CallError(format!(
             "{what} is a null pointer for {n} elements"
@@ -122,6 +138,7 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mu
     if n == 0 {
         return Ok(&mut []);
     }
+    check_len(n, what)?;
     if p.is_null() {
         return Err(CallError(format!(
             "{what} is a null pointer for {n} elements"

@@ -353,7 +353,10 @@ pub unsafe fn serialize<M: Model>(
                 data.len()
             )));
         }
-        slice_mut(bytes, data.len(), "serializedState")?.copy_from_slice(&data);
+        if bytes.is_null() {
+            return Err(CallError("serializedState is a null pointer".into()));
+        }
+        std::ptr::copy_nonoverlapping(data.as_ptr(), bytes, data.len());
         Ok(Status::Ok)
     })
 }
@@ -368,10 +371,32 @@ pub unsafe fn deserialize<M: Model>(
     fname: &str,
 ) -> c_int {
     guard::<M>(c, fname, |i| {
-        let s = i.deserialize(slice(bytes, size, "serializedState")?)?;
+        if size > MAX_STATE_BYTES {
+            return Err(CallError(format!(
+                "serialized state of {size} bytes is larger than the {MAX_STATE_BYTES} this FMU \
+                 ever writes"
+            )));
+        }
+        let s = i.deserialize(slice_bytes(bytes, size)?)?;
         store_state(state, s)?;
         Ok(Status::Ok)
     })
+}
+
+/// The largest serialized FMU state accepted (64 MiB; the layer's own are a few kB).
+pub const MAX_STATE_BYTES: usize = 1 << 26;
+
+/// The serialized state as bytes: null only for size 0, bounded by [`MAX_STATE_BYTES`].
+unsafe fn slice_bytes<'a>(p: *const u8, n: usize) -> Result<&'a [u8], CallError> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    if p.is_null() {
+        return Err(CallError(format!(
+            "serializedState is a null pointer for {n} bytes"
+        )));
+    }
+    Ok(std::slice::from_raw_parts(p, n))
 }
 
 /// fmi2GetStatus and the typed variants: doStep is synchronous, so only the last successful

@@ -3,7 +3,7 @@
 //! into these methods.
 
 use crate::logger::{Logger, Status};
-use crate::model::Model;
+use crate::model::{Model, MAX_INTERNAL_STEPS};
 use crate::spec::SpecRef;
 use crate::state::{StateReader, StateWriter};
 use crate::table::{Entry, Kind, StepAccess};
@@ -501,6 +501,16 @@ impl<M: Model> Instance<M> {
             Some(m) => m,
             None => return err("model was not initialized"),
         };
+        if let Some(c) = model.internal_steps(h) {
+            if !(c.count <= MAX_INTERNAL_STEPS) {
+                return err(format!(
+                    "step from t = {t} with h = {h} s refused (nothing changed): it needs {:.0} \
+                     internal steps of {} = {} s, more than the {MAX_INTERNAL_STEPS:.0} one doStep \
+                     may take; use smaller communication steps or a larger {}",
+                    c.count, c.parameter, c.length, c.parameter
+                ));
+            }
+        }
         match model.do_step(&mut self.values, t, h, &mut self.log) {
             Ok(()) => {
                 self.time = t + h;

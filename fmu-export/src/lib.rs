@@ -26,7 +26,7 @@ mod values;
 
 pub use instance::{CallError, CallResult, Instance, Mode, Snapshot};
 pub use logger::{Logger, Status};
-pub use model::{Model, ModelError};
+pub use model::{InternalSteps, Model, ModelError, MAX_INTERNAL_STEPS};
 pub use model_description;
 pub use spec::{Spec, SpecCell, SpecRef};
 pub use state::{StateError, StateReader, StateWriter};

@@ -45,6 +45,35 @@ impl From<StateError> for ModelError {
     }
 }
 
+/// The most internal steps (integrator substeps, controller samples) one doStep may take.
+/// A larger step is refused before the model runs, so that no call of the importer runs for
+/// an unbounded time (at 1 µs per substep, 10⁶ substeps take about a second).
+pub const MAX_INTERNAL_STEPS: f64 = 1.0e6;
+
+/// What a communication step costs a model: `count` internal steps whose length is set by
+/// the parameter `parameter` (= `length`, s). See [`Model::internal_steps`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InternalSteps {
+    /// Internal steps for the communication step (real-valued: it may exceed any integer).
+    pub count: f64,
+    /// The parameter that sets the internal step length, e.g. `max_internal_step`.
+    pub parameter: &'static str,
+    /// Its value, s.
+    pub length: f64,
+}
+
+impl InternalSteps {
+    /// `h` split into steps of at most `length` (the parameter `parameter`).
+    #[must_use]
+    pub fn of(h: f64, parameter: &'static str, length: f64) -> Self {
+        Self {
+            count: (h / length).ceil(),
+            parameter,
+            length,
+        }
+    }
+}
+
 /// A co-simulation model: its variables, how it initializes, computes outputs and steps.
 ///
 /// The layer owns the value store, the FMI state machine, all checks on the importer's calls,
@@ -88,6 +117,14 @@ pub trait Model: Sized + Send + 'static {
         h: f64,
         log: &mut Logger,
     ) -> Result<(), ModelError>;
+
+    /// The internal steps `do_step(t, h)` would take, when the model has any: the layer refuses
+    /// a step that needs more than [`MAX_INTERNAL_STEPS`] before calling [`Model::do_step`].
+    /// The default: none (the step's cost does not grow with `h`).
+    fn internal_steps(&self, h: f64) -> Option<InternalSteps> {
+        let _ = h;
+        None
+    }
 
     /// Tunable parameters changed between steps: apply them or reject them (the layer then
     /// restores the previous values).

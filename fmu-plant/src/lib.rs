@@ -8,15 +8,20 @@
 //! reported per leg by `leg_on_stop_i`, and logged as a warning the first time for each leg.
 
 use fmu_export::{
-    export_fmu, Bool, Logger, Model, ModelError, ModelInfo, Real, StateReader, StateWriter,
-    TableBuilder, Values, Var,
+    export_fmu, Bool, InternalSteps, Logger, Model, ModelError, ModelInfo, Real, StateReader,
+    StateWriter, TableBuilder, Values, Var,
 };
 use stewart::plant::{Inputs, Plant, PlantState};
 use stewart::PlatformParams;
 
 use stewart::fmi::PlatformParameterVars;
 
+/// Name suffixes of the six components: pose, velocity, acceleration, wrench, leg number.
 const DOF: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
+const VEL: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
+const ACC: [&str; 6] = ["ax", "ay", "az", "dwx", "dwy", "dwz"];
+const WRENCH: [&str; 6] = ["fx", "fy", "fz", "tx", "ty", "tz"];
+const LEGS: [&str; 6] = ["1", "2", "3", "4", "5", "6"];
 
 #[derive(Clone)]
 pub struct Vars {
@@ -43,8 +48,28 @@ pub struct StewartPlatform {
     inputs: Inputs,
 }
 
-fn six(f: impl FnMut(usize) -> Real) -> [Real; 6] {
-    std::array::from_fn(f)
+/// Declares six Real variables `{prefix}{suffix}`: `make(name)` gives the causality (and
+/// dependencies), `units` the unit of the three translational and the three rotational ones.
+fn six_vars(
+    t: &mut TableBuilder,
+    make: impl Fn(&str) -> Var,
+    (prefix, suffixes): (&str, [&str; 6]),
+    (unit_lin, unit_rot): (&str, &str),
+    description: &str,
+) -> [Real; 6] {
+    std::array::from_fn(|i| {
+        let unit = if i < 3 { unit_lin } else { unit_rot };
+        t.real(
+            make(&format!("{prefix}{}", suffixes[i]))
+                .unit(unit)
+                .describe(description),
+        )
+    })
+}
+
+/// The value references of groups of variables, in order.
+fn vrs(groups: &[&[Real; 6]]) -> Vec<u32> {
+    groups.iter().flat_map(|g| g.iter().map(|r| r.vr)).collect()
 }
 
 impl StewartPlatform {
@@ -73,7 +98,9 @@ impl Model for StewartPlatform {
         ModelInfo {
             model_name: "StewartPlatform",
             model_identifier: "StewartPlatform",
-            description: "6-DOF maglev (leg_stiffness = 0) or elastic Stewart platform for microgravity vibration isolation: nonlinear Newton-Euler payload, Lorentz-force legs with back-EMF damping, end stops",
+            description: "6-DOF maglev (leg_stiffness = 0) or elastic Stewart platform for \
+                          microgravity vibration isolation: nonlinear Newton-Euler payload, \
+                          Lorentz-force legs with back-EMF damping, end stops",
             version: env!("CARGO_PKG_VERSION"),
             default_start_time: 0.0,
             default_stop_time: 1.0,
@@ -84,112 +111,113 @@ impl Model for StewartPlatform {
     }
 
     fn declare(t: &mut TableBuilder) -> Vars {
-        let leg_force = six(|i| {
-            t.real(
-                Var::input(&format!("leg_force_{}", i + 1), 0.0)
-                    .unit("N")
-                    .describe("Actuator force along the leg, positive extends it"),
-            )
-        });
-        let lin = |i: usize, a: &str, b: &str| if i < 3 { a.to_string() } else { b.to_string() };
-        let base_pose = six(|i| {
-            t.real(
-                Var::input(&format!("base_{}", DOF[i]), 0.0)
-                    .unit(&lin(i, "m", "rad"))
-                    .describe(
-                        "Base pose deviation from nominal (translation in O; rotation vector)",
-                    ),
-            )
-        });
-        let base_vel = six(|i| {
-            let n = ["vx", "vy", "vz", "wx", "wy", "wz"][i];
-            t.real(
-                Var::input(&format!("base_{n}"), 0.0)
-                    .unit(&lin(i, "m/s", "rad/s"))
-                    .describe("Base velocity (components in O)"),
-            )
-        });
-        let base_acc = six(|i| {
-            let n = ["ax", "ay", "az", "dwx", "dwy", "dwz"][i];
-            t.real(
-                Var::input(&format!("base_{n}"), 0.0)
-                    .unit(&lin(i, "m/s2", "rad/s2"))
-                    .describe("Base acceleration (components in O)"),
-            )
-        });
-        let ext_wrench = six(|i| {
-            let n = ["fx", "fy", "fz", "tx", "ty", "tz"][i];
-            t.real(Var::input(&format!("ext_{n}"), 0.0).unit(&lin(i, "N", "N.m")).describe("External force at the payload's centre of mass / torque about it (components in O)"))
-        });
-        let all_inputs: Vec<u32> = [&leg_force, &base_pose, &base_vel, &base_acc, &ext_wrench]
-            .iter()
-            .flat_map(|g| g.iter().map(|r| r.vr))
-            .collect();
-        let base_pose_vrs: Vec<u32> = base_pose.iter().map(|r| r.vr).collect();
-        let base_pose_vel_vrs: Vec<u32> = base_pose
-            .iter()
-            .chain(base_vel.iter())
-            .map(|r| r.vr)
-            .collect();
-        let payload_pose = six(|i| {
-            t.real(Var::output(&format!("payload_{}", DOF[i])).unit(&lin(i, "m", "rad")).describe("Absolute payload pose deviation from nominal (COM translation in O; rotation vector of the attitude)"))
-        });
-        let payload_vel = six(|i| {
-            let n = ["vx", "vy", "vz", "wx", "wy", "wz"][i];
-            t.real(
-                Var::output(&format!("payload_{n}"))
-                    .unit(&lin(i, "m/s", "rad/s"))
-                    .describe("Payload velocity (COM; angular velocity in O)"),
-            )
-        });
-        let payload_acc = six(|i| {
-            let n = ["ax", "ay", "az", "dwx", "dwy", "dwz"][i];
-            t.real(Var::output(&format!("payload_{n}")).unit(&lin(i, "m/s2", "rad/s2")).depends_on(&all_inputs).describe("Payload inertial acceleration of the COM / angular acceleration (depends directly on the force inputs)"))
-        });
-        let leg_length = six(|i| {
-            t.real(
-                Var::output(&format!("leg_length_{}", i + 1))
-                    .unit("m")
-                    .depends_on(&base_pose_vrs)
-                    .describe("Leg length between joint centres"),
-            )
-        });
-        let leg_velocity = six(|i| {
-            t.real(
-                Var::output(&format!("leg_velocity_{}", i + 1))
-                    .unit("m/s")
-                    .depends_on(&base_pose_vel_vrs)
-                    .describe("Rate of change of the leg length"),
-            )
-        });
-        let base_reaction = six(|i| {
-            let n = ["fx", "fy", "fz", "tx", "ty", "tz"][i];
-            t.real(Var::output(&format!("base_reaction_{n}")).unit(&lin(i, "N", "N.m")).depends_on(&all_inputs).describe("Wrench of the six legs on the base; torque about B's origin (components in O)"))
-        });
+        let input = |name: &str| Var::input(name, 0.0);
+        let leg_force = six_vars(
+            t,
+            input,
+            ("leg_force_", LEGS),
+            ("N", "N"),
+            "Actuator force along the leg, positive extends it",
+        );
+        let base_pose = six_vars(
+            t,
+            input,
+            ("base_", DOF),
+            ("m", "rad"),
+            "Base pose deviation from nominal (translation in O; rotation vector)",
+        );
+        let base_vel = six_vars(
+            t,
+            input,
+            ("base_", VEL),
+            ("m/s", "rad/s"),
+            "Base velocity (components in O)",
+        );
+        let base_acc = six_vars(
+            t,
+            input,
+            ("base_", ACC),
+            ("m/s2", "rad/s2"),
+            "Base acceleration (components in O)",
+        );
+        let ext_wrench = six_vars(
+            t,
+            input,
+            ("ext_", WRENCH),
+            ("N", "N.m"),
+            "External force at the payload's centre of mass / torque about it (components in O)",
+        );
+        let all_inputs = vrs(&[&leg_force, &base_pose, &base_vel, &base_acc, &ext_wrench]);
+        let base_pose_vrs = vrs(&[&base_pose]);
+        let base_pose_vel_vrs = vrs(&[&base_pose, &base_vel]);
+        let output = |name: &str| Var::output(name);
+        let payload_pose = six_vars(
+            t,
+            output,
+            ("payload_", DOF),
+            ("m", "rad"),
+            "Absolute payload pose deviation from nominal \
+             (COM translation in O; rotation vector of the attitude)",
+        );
+        let payload_vel = six_vars(
+            t,
+            output,
+            ("payload_", VEL),
+            ("m/s", "rad/s"),
+            "Payload velocity (COM; angular velocity in O)",
+        );
+        let payload_acc = six_vars(
+            t,
+            |n| Var::output(n).depends_on(&all_inputs),
+            ("payload_", ACC),
+            ("m/s2", "rad/s2"),
+            "Payload inertial acceleration of the COM / angular acceleration \
+             (depends directly on the force inputs)",
+        );
+        let leg_length = six_vars(
+            t,
+            |n| Var::output(n).depends_on(&base_pose_vrs),
+            ("leg_length_", LEGS),
+            ("m", "m"),
+            "Leg length between joint centres",
+        );
+        let leg_velocity = six_vars(
+            t,
+            |n| Var::output(n).depends_on(&base_pose_vel_vrs),
+            ("leg_velocity_", LEGS),
+            ("m/s", "m/s"),
+            "Rate of change of the leg length",
+        );
+        let base_reaction = six_vars(
+            t,
+            |n| Var::output(n).depends_on(&all_inputs),
+            ("base_reaction_", WRENCH),
+            ("N", "N.m"),
+            "Wrench of the six legs on the base; torque about B's origin (components in O)",
+        );
         let leg_on_stop = std::array::from_fn(|i| {
             t.boolean(
-                Var::output(&format!("leg_on_stop_{}", i + 1))
+                Var::output(&format!("leg_on_stop_{}", LEGS[i]))
                     .discrete()
                     .depends_on(&base_pose_vrs)
                     .describe("Leg is in contact with an end stop"),
             )
         });
         let params = PlatformParameterVars::declare(t);
-        let init_pose = six(|i| {
-            t.real(
-                Var::parameter(&format!("init_{}", DOF[i]), 0.0)
-                    .unit(&lin(i, "m", "rad"))
-                    .describe("Initial payload pose deviation"),
-            )
-        });
-        let init_vel = six(|i| {
-            let n = ["vx", "vy", "vz", "wx", "wy", "wz"][i];
-            t.real(
-                Var::parameter(&format!("init_{n}"), 0.0)
-                    .unit(&lin(i, "m/s", "rad/s"))
-                    .describe("Initial payload velocity"),
-            )
-        });
+        let init_pose = six_vars(
+            t,
+            |n| Var::parameter(n, 0.0),
+            ("init_", DOF),
+            ("m", "rad"),
+            "Initial payload pose deviation",
+        );
+        let init_vel = six_vars(
+            t,
+            |n| Var::parameter(n, 0.0),
+            ("init_", VEL),
+            ("m/s", "rad/s"),
+            "Initial payload velocity",
+        );
         Vars {
             leg_force,
             base_pose,
@@ -259,13 +287,25 @@ impl Model for StewartPlatform {
         for (i, first) in report.first_contact.iter().enumerate() {
             if *first {
                 log.warning(&format!(
-                    "leg {} reached its end stop (stroke ±{} m) in the step from t = {t} s; contact force acts (warned once per leg)",
+                    "leg {} reached its end stop (stroke ±{} m) in the step from t = {t} s; \
+                     contact force acts (warned once per leg)",
                     i + 1,
                     self.plant.params().leg_stroke
                 ));
             }
         }
         Ok(())
+    }
+
+    /// RK4 substeps of at most `max_internal_step`: the layer refuses a step that needs more
+    /// than [`fmu_export::MAX_INTERNAL_STEPS`].
+    fn internal_steps(&self, h: f64) -> Option<InternalSteps> {
+        let dt = self.plant.params().max_internal_step;
+        Some(InternalSteps {
+            count: self.plant.substep_count(h) as f64,
+            parameter: "max_internal_step",
+            length: dt,
+        })
     }
 
     fn save_state(&self, w: &mut StateWriter) {
