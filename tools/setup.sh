@@ -6,6 +6,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# valgrind for tools/valgrind.sh (the memory check CI runs), from Debian when we are root;
+# offline or unprivileged, setup goes on without it.
+if ! command -v valgrind >/dev/null && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+  (apt-get install -y -q valgrind >/dev/null 2>&1 \
+    || { apt-get update -q >/dev/null 2>&1 && apt-get install -y -q valgrind >/dev/null 2>&1; }) \
+    || echo "setup.sh: could not install valgrind (offline?); tools/valgrind.sh will be skipped" >&2
+fi
+
 if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi
