@@ -47,20 +47,31 @@ struct Run {
 /// fitted over the last `window` s (an integer number of periods is not needed with the fit).
 fn simulate<L: SampleLaw>(
     platform: &PlatformParams,
-    mut ctrl: Sampled<L>,
+    ctrl: Sampled<L>,
     duration: f64,
     window: f64,
 ) -> Run {
+    simulate_at(platform, ctrl, duration, window, H)
+}
+
+/// [`simulate`] with the communication step `h` (any h > 0; t = k·h).
+fn simulate_at<L: SampleLaw>(
+    platform: &PlatformParams,
+    mut ctrl: Sampled<L>,
+    duration: f64,
+    window: f64,
+    h: f64,
+) -> Run {
     let mut plant = Plant::new(platform).expect("plant");
     let mut pin = stewart::Inputs::default();
-    let n = (duration / H).round() as u64;
-    let start = ((duration - window) / H).round() as u64;
+    let n = (duration / h).round() as u64;
+    let start = ((duration - window) / h).round() as u64;
     let mut ts = Vec::new();
     let mut xs: [Vec<f64>; 6] = Default::default();
     let mut max_force: f64 = 0.0;
     let mut saturated = false;
     for k in 0..n {
-        let t = k as f64 * H;
+        let t = k as f64 * h;
         pin.base_pose[0] = A * (W * t).sin();
         pin.base_vel[0] = A * W * (W * t).cos();
         pin.base_acc[0] = -A * W * W * (W * t).sin();
@@ -86,8 +97,8 @@ fn simulate<L: SampleLaw>(
             max_force = max_force.max(f.abs());
         }
         // → step both
-        plant.step(&pin, H).expect("plant step");
-        ctrl.do_step(t, H).expect("controller step");
+        plant.step(&pin, h).expect("plant step");
+        ctrl.do_step(t, h).expect("controller step");
     }
     let mut amplitude = [0.0; 6];
     for j in 0..6 {
@@ -296,4 +307,52 @@ fn sensor_noise_passes_more_with_a_wider_observer() {
     assert!(r[0] > 0.0 && r[0] < r[1] && r[1] < r[2], "{r:?}");
     // Reproducible: the draw depends on seed and sample index only.
     assert_eq!(noise_driven_rms(1000.0, noise).to_bits(), r[1].to_bits());
+}
+
+#[test]
+fn steps_shorter_longer_than_and_no_multiple_of_the_sample_period() {
+    // The paper's base sine with the master at h = T/2 (faster than the controller) and
+    // h = 2.5·T (slower, no multiple): the steady payload amplitude within 10 % of h = T.
+    let platform = PlatformParams::default();
+    let ladrc = || {
+        Sampled::new(
+            Ladrc::for_platform(&platform, LadrcParams::default()).unwrap(),
+            0.0,
+        )
+        .unwrap()
+    };
+    let pd = || {
+        Sampled::new(
+            Pd::for_platform(&platform, PdParams::default()).unwrap(),
+            0.0,
+        )
+        .unwrap()
+    };
+    let t = LadrcParams::default().sample_period;
+    for (name, runs) in [
+        (
+            "LADRC",
+            [0.5, 1.0, 2.5].map(|n| simulate_at(&platform, ladrc(), 2.0, 1.0, n * t)),
+        ),
+        (
+            "PD",
+            [0.5, 1.0, 2.5].map(|n| simulate_at(&platform, pd(), 3.0, 1.0, n * t)),
+        ),
+    ] {
+        let a = runs.each_ref().map(|r| r.amplitude[0]);
+        println!(
+            "{name}: payload x amplitude at h = T/2, T, 2.5T: {:.4e} / {:.4e} / {:.4e} m \
+             ({:+.2} % / {:+.2} % of h = T)",
+            a[0],
+            a[1],
+            a[2],
+            100.0 * (a[0] / a[1] - 1.0),
+            100.0 * (a[2] / a[1] - 1.0)
+        );
+        for r in &runs {
+            assert!(!r.saturated, "{name}");
+        }
+        assert!((a[0] / a[1] - 1.0).abs() < 0.1, "{name}: h = T/2 {a:?}");
+        assert!((a[2] / a[1] - 1.0).abs() < 0.1, "{name}: h = 2.5T {a:?}");
+    }
 }

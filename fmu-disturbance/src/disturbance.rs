@@ -4,9 +4,16 @@
 //! Time base. The analytic sources (base sine, reaction wheel) are evaluated exactly at any
 //! time `t`. The stateful sources (broadband random filter, flutter modes, thermal snaps) live on
 //! the sample grid `t_k = t_start + k·T` (`T = sample_period`, `k` an integer count, never an
-//! accumulated float); between samples their contribution is held at the latest sample. A
-//! communication step that ends on the grid (any whole number of samples) therefore sees them
-//! exactly; the FMU should step in multiples of `sample_period`.
+//! accumulated float); between samples their contribution is held at the latest sample.
+//!
+//! Step rule (the same grid rule as the controllers, interface.md "Timing"): a time `t`
+//! *reaches* sample k when `t_k − t ≤ 1e-6·T` ([`TIME_TOLERANCE`]), so a communication point
+//! within the tolerance of `t_k` counts as `t_k`, and the round-off of a master that sums `h` in
+//! floating point neither skips nor repeats a sample. [`Disturbance::step`]`(t, h)` accepts any
+//! `h > 0` and advances over every sample reached in `(t, t + h]`: none for a step between two
+//! samples (or the round-off sliver `h ≪ T` that ends a run a few ulps after `t_k`), n for
+//! `h = n·T`. The comparisons are made against the product `t_start + k·T`; with `h = n·T` on
+//! that grid the results are exactly those of the former multiples-only rule.
 
 use crate::bus::RigidBus;
 use crate::flutter::{Flutter, ModeState};
@@ -18,6 +25,12 @@ use crate::reaction_wheel::ReactionWheel;
 use crate::sine::SineSource;
 use crate::thermal_snap::{SnapKind, SnapState, ThermalSnap};
 use std::fmt;
+
+/// Tolerance, relative to `sample_period`, within which a time counts as a sample instant.
+pub const TIME_TOLERANCE: f64 = 1e-6;
+
+/// Largest sample index the grid represents (2⁵³: `k·T` stays exact in `k`).
+const MAX_INDEX: f64 = 9.007_199_254_740_992e15;
 
 /// Output names in the order of [`Outputs::to_array`] (interface.md names).
 pub const OUTPUT_NAMES: [&str; 24] = [
@@ -409,17 +422,30 @@ impl Disturbance {
         }
     }
 
-    /// Index of the last sample at or before `t` (within 1e-6 of a sample), never before the
-    /// current one.
-    pub fn sample_index_at(&self, t: f64) -> u64 {
-        let x = (t - self.state.start_time) / self.sample_period + 1e-6;
-        if x <= 0.0 {
-            0
-        } else if x >= 1.8e19 {
-            u64::MAX
-        } else {
-            x.floor() as u64
+    /// Index of the last sample reached at `t` (the largest k with `t_k − t ≤ 1e-6·T`; 0
+    /// before the start), compared on the product grid. Saturates at 2⁵³ samples (`None`
+    /// beyond, or for a non-finite `t`).
+    pub fn last_sample_reached(&self, t: f64) -> Option<u64> {
+        let x = (t - self.state.start_time) / self.sample_period + TIME_TOLERANCE;
+        if !(x < MAX_INDEX) {
+            return None;
         }
+        let tol = TIME_TOLERANCE * self.sample_period;
+        let mut k = if x > 0.0 { x.floor() as u64 } else { 0 };
+        // The division is only a guess: settle it on the product grid (a step at most).
+        while self.time_of_sample(k + 1) - t <= tol {
+            k += 1;
+        }
+        while k > 0 && self.time_of_sample(k) - t > tol {
+            k -= 1;
+        }
+        Some(k)
+    }
+
+    /// Index of the last sample at or before `t` (within 1e-6·T of a sample); `u64::MAX`
+    /// beyond 2⁵³ samples.
+    pub fn sample_index_at(&self, t: f64) -> u64 {
+        self.last_sample_reached(t).unwrap_or(u64::MAX)
     }
 
     /// Advances the stateful sources to the last sample at or before `t`.
@@ -430,9 +456,9 @@ impl Disturbance {
         }
     }
 
-    /// One communication step from `t` to `t + h`: advances the stateful sources over every
-    /// sample instant in (t, t + h] (to the last sample at or before `t + h`). Returns the number
-    /// of samples advanced. No heap allocation.
+    /// One communication step from `t` to `t + h`, any `h > 0`: advances the stateful sources
+    /// over every sample reached in (t, t + h] (module docs: to the last sample within 1e-6·T
+    /// of or before `t + h`). Returns the number of samples advanced. No heap allocation.
     pub fn step(&mut self, t: f64, h: f64) -> u64 {
         let before = self.state.sample_index;
         self.advance_to(t + h);

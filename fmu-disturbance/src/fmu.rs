@@ -1,6 +1,13 @@
 //! The FMI wrapper: every entry of [`PARAMETERS`] becomes a fixed parameter of its FMI type,
 //! the 24 outputs are the plant's base-motion and external-wrench inputs under the same names.
 //! Outputs depend on no input, so the disturbance never closes an algebraic loop.
+//!
+//! Timing: doStep accepts any h > 0 (`can_handle_variable_communication_step_size`). The
+//! analytic sources are exact at every communication point; the stateful ones advance over the
+//! samples `t_k = t_start + k·T` reached in (t, t + h] and are held between samples, with a
+//! communication point within 1e-6·`sample_period` of `t_k` counting as `t_k`
+//! ([`crate::disturbance`], "Step rule"). A step whose end lies beyond 2⁵³ samples of the start
+//! is refused (nothing changes).
 
 use crate::disturbance::{OUTPUT_NAMES, OUTPUT_UNITS};
 use crate::params::{ParamKind, PARAMETERS};
@@ -132,6 +139,13 @@ impl Model for SpacecraftDisturbance {
         h: f64,
         _log: &mut Logger,
     ) -> Result<(), ModelError> {
+        if self.core.last_sample_reached(t + h).is_none() {
+            return Err(ModelError::rejected(format!(
+                "the step ends at t = {} s, beyond 2^53 samples of sample_period = {} s from the start",
+                t + h,
+                self.core.sample_period()
+            )));
+        }
         self.core.step(t, h);
         self.t = t + h;
         Ok(())

@@ -1,0 +1,435 @@
+//! A minimal importer over the exported C ABI (FMI 2.0 and 3.0 co-simulation), shared by the
+//! C-API timing tests of the FMU crates (`fmu-controller/{ladrc,pd,passive}/tests`,
+//! `fmu-disturbance/tests`): the functions are declared as an importer declares them and
+//! resolved from the FMU library linked into the test, so the tests exercise the exported
+//! symbols themselves. Variables are looked up by name in the FMU's own model description.
+#![allow(dead_code)]
+
+use std::collections::HashMap;
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::sync::Mutex;
+
+#[repr(C)]
+struct Fmi2Callbacks {
+    logger: Option<Fmi2Logger>,
+    allocate: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    free: Option<unsafe extern "C" fn(*mut c_void)>,
+    step_finished: *mut c_void,
+    env: *mut c_void,
+}
+type Fmi2Logger =
+    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
+type Fmi3Logger = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
+
+extern "C" {
+    fn fmi2Instantiate(
+        n: *const c_char,
+        t: c_int,
+        g: *const c_char,
+        r: *const c_char,
+        f: *const Fmi2Callbacks,
+        v: c_int,
+        l: c_int,
+    ) -> *mut c_void;
+    fn fmi2FreeInstance(c: *mut c_void);
+    fn fmi2SetupExperiment(c: *mut c_void, td: c_int, tol: f64, t0: f64, sd: c_int, t1: f64)
+        -> c_int;
+    fn fmi2EnterInitializationMode(c: *mut c_void) -> c_int;
+    fn fmi2ExitInitializationMode(c: *mut c_void) -> c_int;
+    fn fmi2GetReal(c: *mut c_void, vr: *const u32, n: usize, v: *mut f64) -> c_int;
+    fn fmi2SetReal(c: *mut c_void, vr: *const u32, n: usize, v: *const f64) -> c_int;
+    fn fmi2DoStep(c: *mut c_void, t: f64, h: f64, nsp: c_int) -> c_int;
+    fn fmi2GetFMUstate(c: *mut c_void, s: *mut *mut c_void) -> c_int;
+    fn fmi2SetFMUstate(c: *mut c_void, s: *mut c_void) -> c_int;
+    fn fmi2FreeFMUstate(c: *mut c_void, s: *mut *mut c_void) -> c_int;
+    fn fmi2SerializedFMUstateSize(c: *mut c_void, s: *mut c_void, n: *mut usize) -> c_int;
+    fn fmi2SerializeFMUstate(c: *mut c_void, s: *mut c_void, b: *mut c_char, n: usize) -> c_int;
+    fn fmi2DeSerializeFMUstate(
+        c: *mut c_void,
+        b: *const c_char,
+        n: usize,
+        s: *mut *mut c_void,
+    ) -> c_int;
+
+    fn fmi3InstantiateCoSimulation(
+        n: *const c_char,
+        t: *const c_char,
+        r: *const c_char,
+        v: bool,
+        l: bool,
+        em: bool,
+        er: bool,
+        req: *const u32,
+        nreq: usize,
+        env: *mut c_void,
+        log: Option<Fmi3Logger>,
+        iu: *mut c_void,
+    ) -> *mut c_void;
+    fn fmi3FreeInstance(c: *mut c_void);
+    fn fmi3EnterInitializationMode(
+        c: *mut c_void,
+        td: bool,
+        tol: f64,
+        t0: f64,
+        sd: bool,
+        t1: f64,
+    ) -> c_int;
+    fn fmi3ExitInitializationMode(c: *mut c_void) -> c_int;
+    fn fmi3GetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *mut f64, nv: usize) -> c_int;
+    fn fmi3SetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *const f64, nv: usize)
+        -> c_int;
+    fn fmi3DoStep(
+        c: *mut c_void,
+        t: f64,
+        h: f64,
+        nsp: bool,
+        ehn: *mut bool,
+        ts: *mut bool,
+        er: *mut bool,
+        lst: *mut f64,
+    ) -> c_int;
+    fn fmi3GetFMUState(c: *mut c_void, s: *mut *mut c_void) -> c_int;
+    fn fmi3SetFMUState(c: *mut c_void, s: *mut c_void) -> c_int;
+    fn fmi3FreeFMUState(c: *mut c_void, s: *mut *mut c_void) -> c_int;
+    fn fmi3SerializedFMUStateSize(c: *mut c_void, s: *mut c_void, n: *mut usize) -> c_int;
+    fn fmi3SerializeFMUState(c: *mut c_void, s: *mut c_void, b: *mut u8, n: usize) -> c_int;
+    fn fmi3DeserializeFMUState(
+        c: *mut c_void,
+        b: *const u8,
+        n: usize,
+        s: *mut *mut c_void,
+    ) -> c_int;
+    fn fmu_export_model_description(v: c_int) -> *const c_char;
+}
+
+/// fmi2OK / fmi3OK.
+pub const OK: c_int = 0;
+/// fmi2Warning / fmi3Warning.
+pub const WARNING: c_int = 1;
+
+/// Messages per instance environment (the env pointer is an index into this list).
+static LOGS: Mutex<Vec<Vec<(c_int, String)>>> = Mutex::new(Vec::new());
+
+fn new_log() -> *mut c_void {
+    let mut l = LOGS.lock().unwrap();
+    l.push(Vec::new());
+    l.len() as *mut c_void
+}
+
+fn push(env: *mut c_void, status: c_int, msg: String) {
+    LOGS.lock().unwrap()[env as usize - 1].push((status, msg));
+}
+
+// fmi2 loggers are variadic; stable Rust cannot define one. The layer always calls it with the
+// format "%s" and one string argument, which on the C ABI arrives as a sixth argument.
+unsafe extern "C" fn logger2(
+    env: *mut c_void,
+    _n: *const c_char,
+    status: c_int,
+    _cat: *const c_char,
+    fmt: *const c_char,
+    arg: *const c_char,
+) {
+    assert_eq!(CStr::from_ptr(fmt).to_str().unwrap(), "%s");
+    push(env, status, CStr::from_ptr(arg).to_string_lossy().into_owned());
+}
+
+unsafe extern "C" fn logger3(
+    env: *mut c_void,
+    status: c_int,
+    _cat: *const c_char,
+    msg: *const c_char,
+) {
+    push(env, status, CStr::from_ptr(msg).to_string_lossy().into_owned());
+}
+
+/// FMI version of an instance.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Ver {
+    Two,
+    Three,
+}
+
+/// Both versions, for tests that run against each.
+pub const VERSIONS: [Ver; 2] = [Ver::Two, Ver::Three];
+
+/// One co-simulation instance of the linked FMU.
+pub struct Fmu {
+    pub ver: Ver,
+    c: *mut c_void,
+    env: *mut c_void,
+    _cb: Box<Fmi2Callbacks>,
+    vrs: HashMap<String, u32>,
+}
+
+fn description(ver: Ver) -> fmu_export::model_description::ModelDescription {
+    let v = if ver == Ver::Two { 2 } else { 3 };
+    let xml = unsafe { CStr::from_ptr(fmu_export_model_description(v)) }
+        .to_str()
+        .unwrap()
+        .to_string();
+    fmu_export::model_description::ModelDescription::from_xml(&xml).unwrap()
+}
+
+/// Names of the variables of the FMU with the given causality (FMI 3.0 description).
+pub fn names_with_causality(causality: &str) -> Vec<String> {
+    description(Ver::Three)
+        .variables
+        .iter()
+        .filter(|v| format!("{:?}", v.causality).eq_ignore_ascii_case(causality))
+        .map(|v| v.name.clone())
+        .collect()
+}
+
+impl Fmu {
+    /// Instantiates (the instance name is `name`).
+    pub fn new(ver: Ver, name: &str) -> Fmu {
+        let md = description(ver);
+        let vrs = md
+            .variables
+            .iter()
+            .map(|v| (v.name.clone(), v.value_reference))
+            .collect();
+        let env = new_log();
+        let cname = CString::new(name).unwrap();
+        let tok = CString::new(md.token).unwrap();
+        let cb = Box::new(Fmi2Callbacks {
+            logger: Some(unsafe {
+                std::mem::transmute::<*const (), Fmi2Logger>(logger2 as *const ())
+            }),
+            allocate: None,
+            free: None,
+            step_finished: std::ptr::null_mut(),
+            env,
+        });
+        let c = unsafe {
+            match ver {
+                Ver::Two => fmi2Instantiate(
+                    cname.as_ptr(),
+                    1,
+                    tok.as_ptr(),
+                    std::ptr::null(),
+                    &*cb,
+                    0,
+                    0,
+                ),
+                Ver::Three => fmi3InstantiateCoSimulation(
+                    cname.as_ptr(),
+                    tok.as_ptr(),
+                    std::ptr::null(),
+                    false,
+                    false,
+                    false,
+                    false,
+                    std::ptr::null(),
+                    0,
+                    env,
+                    Some(logger3),
+                    std::ptr::null_mut(),
+                ),
+            }
+        };
+        let f = Fmu {
+            ver,
+            c,
+            env,
+            _cb: cb,
+            vrs,
+        };
+        assert!(!c.is_null(), "instantiation failed: {:?}", f.messages());
+        f
+    }
+
+    /// Value reference of a variable.
+    pub fn vr(&self, name: &str) -> u32 {
+        *self
+            .vrs
+            .get(name)
+            .unwrap_or_else(|| panic!("no variable {name}"))
+    }
+
+    /// Whether the FMU has a variable of that name.
+    pub fn has(&self, name: &str) -> bool {
+        self.vrs.contains_key(name)
+    }
+
+    /// Value references of several variables.
+    pub fn vrs(&self, names: &[&str]) -> Vec<u32> {
+        names.iter().map(|n| self.vr(n)).collect()
+    }
+
+    /// Sets `params` in initialization mode and enters step mode at `t0`. Returns the status
+    /// of exiting initialization mode.
+    pub fn init(&self, t0: f64, params: &[(&str, f64)]) -> c_int {
+        let names: Vec<&str> = params.iter().map(|p| p.0).collect();
+        let values: Vec<f64> = params.iter().map(|p| p.1).collect();
+        let vrs = self.vrs(&names);
+        unsafe {
+            match self.ver {
+                Ver::Two => {
+                    assert_eq!(fmi2SetupExperiment(self.c, 0, 0.0, t0, 0, 0.0), OK);
+                    assert_eq!(fmi2EnterInitializationMode(self.c), OK);
+                    assert_eq!(self.set(&vrs, &values), OK, "{:?}", self.messages());
+                    fmi2ExitInitializationMode(self.c)
+                }
+                Ver::Three => {
+                    assert_eq!(
+                        fmi3EnterInitializationMode(self.c, false, 0.0, t0, false, 0.0),
+                        OK
+                    );
+                    assert_eq!(self.set(&vrs, &values), OK, "{:?}", self.messages());
+                    fmi3ExitInitializationMode(self.c)
+                }
+            }
+        }
+    }
+
+    /// fmi2SetReal / fmi3SetFloat64.
+    pub fn set(&self, vr: &[u32], v: &[f64]) -> c_int {
+        unsafe {
+            match self.ver {
+                Ver::Two => fmi2SetReal(self.c, vr.as_ptr(), vr.len(), v.as_ptr()),
+                Ver::Three => fmi3SetFloat64(self.c, vr.as_ptr(), vr.len(), v.as_ptr(), v.len()),
+            }
+        }
+    }
+
+    /// fmi2GetReal / fmi3GetFloat64 into `out` (asserted OK).
+    pub fn get_into(&self, vr: &[u32], out: &mut [f64]) {
+        let s = unsafe {
+            match self.ver {
+                Ver::Two => fmi2GetReal(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()),
+                Ver::Three => {
+                    fmi3GetFloat64(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr(), out.len())
+                }
+            }
+        };
+        assert_eq!(s, OK, "get failed: {:?}", self.messages());
+    }
+
+    /// The values of `vr`.
+    pub fn get(&self, vr: &[u32]) -> Vec<f64> {
+        let mut out = vec![0.0; vr.len()];
+        self.get_into(vr, &mut out);
+        out
+    }
+
+    /// fmi2DoStep / fmi3DoStep; returns the status.
+    pub fn step(&self, t: f64, h: f64) -> c_int {
+        unsafe {
+            match self.ver {
+                Ver::Two => fmi2DoStep(self.c, t, h, 1),
+                Ver::Three => {
+                    let (mut a, mut b, mut c, mut lst) = (true, true, true, 0.0);
+                    let s = fmi3DoStep(self.c, t, h, true, &mut a, &mut b, &mut c, &mut lst);
+                    if s == OK {
+                        assert!(!a && !b && !c);
+                        assert_eq!(lst, t + h);
+                    }
+                    s
+                }
+            }
+        }
+    }
+
+    /// Saves the FMU state, serializes it, frees it and deserializes the bytes into a new
+    /// state (so restoring it checks the serialized path too).
+    pub fn save(&self) -> *mut c_void {
+        let mut s = std::ptr::null_mut();
+        let mut n = 0usize;
+        unsafe {
+            match self.ver {
+                Ver::Two => {
+                    assert_eq!(fmi2GetFMUstate(self.c, &mut s), OK);
+                    assert_eq!(fmi2SerializedFMUstateSize(self.c, s, &mut n), OK);
+                    let mut b = vec![0u8; n];
+                    assert_eq!(fmi2SerializeFMUstate(self.c, s, b.as_mut_ptr().cast(), n), OK);
+                    assert_eq!(fmi2FreeFMUstate(self.c, &mut s), OK);
+                    let mut d = std::ptr::null_mut();
+                    assert_eq!(
+                        fmi2DeSerializeFMUstate(self.c, b.as_ptr().cast(), n, &mut d),
+                        OK
+                    );
+                    d
+                }
+                Ver::Three => {
+                    assert_eq!(fmi3GetFMUState(self.c, &mut s), OK);
+                    assert_eq!(fmi3SerializedFMUStateSize(self.c, s, &mut n), OK);
+                    let mut b = vec![0u8; n];
+                    assert_eq!(fmi3SerializeFMUState(self.c, s, b.as_mut_ptr(), n), OK);
+                    assert_eq!(fmi3FreeFMUState(self.c, &mut s), OK);
+                    let mut d = std::ptr::null_mut();
+                    assert_eq!(fmi3DeserializeFMUState(self.c, b.as_ptr(), n, &mut d), OK);
+                    d
+                }
+            }
+        }
+    }
+
+    /// Restores a state from [`Fmu::save`] (kept: restore it again or free it).
+    pub fn restore(&self, s: *mut c_void) {
+        let r = unsafe {
+            match self.ver {
+                Ver::Two => fmi2SetFMUstate(self.c, s),
+                Ver::Three => fmi3SetFMUState(self.c, s),
+            }
+        };
+        assert_eq!(r, OK, "{:?}", self.messages());
+    }
+
+    /// Frees a saved state.
+    pub fn free_state(&self, mut s: *mut c_void) {
+        let r = unsafe {
+            match self.ver {
+                Ver::Two => fmi2FreeFMUstate(self.c, &mut s),
+                Ver::Three => fmi3FreeFMUState(self.c, &mut s),
+            }
+        };
+        assert_eq!(r, OK);
+    }
+
+    /// Every message the instance logged so far: (status, text).
+    pub fn messages(&self) -> Vec<(c_int, String)> {
+        LOGS.lock().unwrap()[self.env as usize - 1].clone()
+    }
+
+    /// The warnings logged so far.
+    pub fn warnings(&self) -> Vec<String> {
+        self.messages()
+            .into_iter()
+            .filter(|(s, _)| *s == WARNING)
+            .map(|(_, m)| m)
+            .collect()
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        unsafe {
+            match self.ver {
+                Ver::Two => fmi2FreeInstance(self.c),
+                Ver::Three => fmi3FreeInstance(self.c),
+            }
+        }
+    }
+}
+
+/// SplitMix64: a seeded generator for the random step sequences.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Uniform in [0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Log-uniform in [lo, hi).
+    pub fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        (lo.ln() + (hi.ln() - lo.ln()) * self.uniform()).exp()
+    }
+}
