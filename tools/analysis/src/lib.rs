@@ -21,6 +21,8 @@
 //! * [`octave`] — FFT, one-third-octave band RMS, the ISS vibratory limit.
 //! * [`scenarios`] — the beyond-the-paper runs: reaction wheel and broadband disturbances,
 //!   stroke and force budgets, the sensor-noise trade-off.
+//! * [`metrics`] — scalar metrics of a recorded `cosim` run (steady amplitude, RMS, peak
+//!   stroke and force, worst ISS band ratio) with the functions above; `maglev-metrics`.
 //! * [`parallel`] — a work queue over the machine's cores (`std::thread::scope`).
 //! * [`report`] — writes `README.md`, the CSVs, and runs `plot_report.py` for the PNGs.
 
@@ -31,6 +33,7 @@ pub mod exact;
 pub mod fit;
 pub mod fmu_loop;
 pub mod linalg;
+pub mod metrics;
 pub mod noise;
 pub mod octave;
 pub mod parallel;

@@ -252,7 +252,14 @@ impl ScenarioResult {
     }
 }
 
-fn worst_ratio(bands: &[BandSpectrum]) -> (f64, f64, usize) {
+/// Band centres (Hz) of the one-third-octave analysis of the scenarios: every band the ISS
+/// limit covers (0.01–300 Hz) that the record resolves.
+pub const BAND_RANGE_HZ: (f64, f64) = (0.01, 320.0);
+
+/// Worst ratio band RMS / ISS limit over the axes (`bands[d]`, d = 0 x, 1 y, 2 z; m/s²) and
+/// their bands: (ratio, band centre in Hz, axis); (0, 0, 0) if no band is resolved.
+#[must_use]
+pub fn worst_ratio(bands: &[BandSpectrum]) -> (f64, f64, usize) {
     let mut best = (0.0, 0.0, 0);
     for (d, s) in bands.iter().enumerate() {
         for (b, r) in s.bands.iter().zip(&s.rms) {
@@ -354,7 +361,7 @@ pub fn run_on(
     };
     let spectra = |x: &[Vec<f64>; 3]| -> Vec<BandSpectrum> {
         x.iter()
-            .map(|v| third_octave_rms(v, h, 0.01, 320.0))
+            .map(|v| third_octave_rms(v, h, BAND_RANGE_HZ.0, BAND_RANGE_HZ.1))
             .collect()
     };
     let payload_bands = spectra(&pay);
