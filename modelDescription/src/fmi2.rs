@@ -317,83 +317,17 @@ struct XUnknown {
 
 /// Writes FMI 2.0 XML.
 pub fn write(md: &ModelDescription) -> Result<String, Error> {
-    let index_of = |vr: u32, what: &str| -> Result<usize, Error> {
-        md.variables
-            .iter()
-            .position(|v| v.value_reference == vr)
-            .map(|i| i + 1)
-            .ok_or_else(|| {
-                Error::new(
-                    format!("ModelStructure/{what}"),
-                    format!("value reference {vr} names no variable"),
-                )
-            })
+    let vars = md
+        .variables
+        .iter()
+        .map(variable_out)
+        .collect::<Result<Vec<_>, _>>()?;
+    let ms = &md.model_structure;
+    let model_structure = XModelStructure {
+        outputs: unknowns_out(md, &ms.outputs, "Outputs")?,
+        derivatives: unknowns_out(md, &ms.continuous_state_derivatives, "Derivatives")?,
+        initial_unknowns: unknowns_out(md, &ms.initial_unknowns, "InitialUnknowns")?,
     };
-    let unknowns = |list: &[Unknown], what: &str| -> Result<Option<UnknownList>, Error> {
-        if list.is_empty() {
-            return Ok(None);
-        }
-        let mut out = Vec::new();
-        for u in list {
-            let deps = match &u.dependencies {
-                None => None,
-                Some(d) => Some(
-                    d.iter()
-                        .map(|vr| index_of(*vr, what).map(|i| i.to_string()))
-                        .collect::<Result<Vec<_>, _>>()?
-                        .join(" "),
-                ),
-            };
-            out.push(XUnknown {
-                index: index_of(u.value_reference, what)?.to_string(),
-                dependencies: deps,
-                dependencies_kind: u.dependencies_kind.as_ref().map(|k| kinds_to_str(k)),
-            });
-        }
-        Ok(Some(UnknownList { unknowns: out }))
-    };
-    let mut vars = Vec::new();
-    for v in &md.variables {
-        if v.var_type == VarType::Float64
-            && v.name == "time"
-            && v.causality != Causality::Independent
-        {
-            return Err(Error::new("ModelVariables", "'time' must be independent"));
-        }
-        let value = XValue {
-            declared_type: v.declared_type.clone(),
-            unit: v.unit.clone(),
-            display_unit: v.display_unit.clone(),
-            min: v.min.map(|x| num_for(v.var_type, x)),
-            max: v.max.map(|x| num_for(v.var_type, x)),
-            nominal: v.nominal.map(format_f64),
-            start: v.start.as_ref().map(start_to_str),
-        };
-        let elem = match v.var_type {
-            t if t.is_real() => XTypeElem::Real(value),
-            VarType::Boolean => XTypeElem::Boolean(value),
-            VarType::String => XTypeElem::String(value),
-            VarType::Enumeration => XTypeElem::Enumeration(value),
-            VarType::Int32 | VarType::Int16 | VarType::Int8 | VarType::UInt16 | VarType::UInt8 => {
-                XTypeElem::Integer(value)
-            }
-            other => {
-                return Err(Error::new(
-                    format!("ModelVariables/ScalarVariable[name=\"{}\"]", v.name),
-                    format!("type {other:?} does not exist in FMI 2.0"),
-                ))
-            }
-        };
-        vars.push(XScalarVariable {
-            name: v.name.clone(),
-            value_reference: v.value_reference.to_string(),
-            description: v.description.clone(),
-            causality: Some(causality_to_str(v.causality, FmiVersion::Fmi2)?.to_string()),
-            variability: Some(variability_to_str(v.variability).to_string()),
-            initial: v.initial.map(|i| initial_to_str(i).to_string()),
-            kind: vec![elem],
-        });
-    }
     let root = Root {
         fmi_version: "2.0".into(),
         model_name: md.model_name.clone(),
@@ -407,67 +341,151 @@ pub fn write(md: &ModelDescription) -> Result<String, Error> {
         variable_naming_convention: md.variable_naming_convention.clone(),
         number_of_event_indicators: Some("0".into()),
         model_exchange: None,
-        co_simulation: md.co_simulation.as_ref().map(|c| CoSim {
-            model_identifier: c.model_identifier.clone(),
-            needs_execution_tool: Some(b2s(c.needs_execution_tool)),
-            can_handle_variable_communication_step_size: Some(b2s(
-                c.can_handle_variable_communication_step_size
-            )),
-            can_interpolate_inputs: Some(b2s(c.can_interpolate_inputs)),
-            max_output_derivative_order: Some(c.max_output_derivative_order.to_string()),
-            can_run_asynchronuously: Some(b2s(c.can_run_asynchronuously)),
-            can_be_instantiated_only_once_per_process: Some(b2s(
-                c.can_be_instantiated_only_once_per_process
-            )),
-            can_not_use_memory_management_functions: Some(b2s(
-                c.can_not_use_memory_management_functions
-            )),
-            can_get_and_set_fmu_state: Some(b2s(c.can_get_and_set_fmu_state)),
-            can_serialize_fmu_state: Some(b2s(c.can_serialize_fmu_state)),
-            provides_directional_derivative: Some(b2s(c.provides_directional_derivative)),
-        }),
+        co_simulation: md.co_simulation.as_ref().map(co_simulation_out),
         unit_definitions: units_out(&md.unit_definitions),
-        type_definitions: if md.type_definitions.is_empty() {
-            None
-        } else {
-            Some(TypeDefinitions {
-                simple_types: md
-                    .type_definitions
-                    .iter()
-                    .map(|t| {
-                        let a = TypeAttrs {
-                            quantity: t.quantity.clone(),
-                            unit: t.unit.clone(),
-                            min: t.min.map(format_f64),
-                            max: t.max.map(format_f64),
-                        };
-                        SimpleType {
-                            name: t.name.clone(),
-                            kind: match t.var_type {
-                                x if x.is_real() => SimpleTypeKind::Real(a),
-                                VarType::Boolean => SimpleTypeKind::Boolean(a),
-                                VarType::String => SimpleTypeKind::String(a),
-                                VarType::Enumeration => SimpleTypeKind::Enumeration(a),
-                                _ => SimpleTypeKind::Integer(a),
-                            },
-                        }
-                    })
-                    .collect(),
-            })
-        },
+        type_definitions: type_definitions_out(&md.type_definitions),
         log_categories: log_categories_out(&md.log_categories),
         default_experiment: md.default_experiment.as_ref().map(default_experiment_out),
         model_variables: ModelVariables { vars },
-        model_structure: XModelStructure {
-            outputs: unknowns(&md.model_structure.outputs, "Outputs")?,
-            derivatives: unknowns(
-                &md.model_structure.continuous_state_derivatives,
-                "Derivatives",
-            )?,
-            initial_unknowns: unknowns(&md.model_structure.initial_unknowns, "InitialUnknowns")?,
-        },
+        model_structure,
     };
     serialize_root(&root)
+}
+
+/// One `<ScalarVariable>` with its type element; FMI 3.0-only types are errors.
+fn variable_out(v: &ScalarVariable) -> Result<XScalarVariable, Error> {
+    if v.var_type == VarType::Float64 && v.name == "time" && v.causality != Causality::Independent {
+        return Err(Error::new("ModelVariables", "'time' must be independent"));
+    }
+    let value = XValue {
+        declared_type: v.declared_type.clone(),
+        unit: v.unit.clone(),
+        display_unit: v.display_unit.clone(),
+        min: v.min.map(|x| num_for(v.var_type, x)),
+        max: v.max.map(|x| num_for(v.var_type, x)),
+        nominal: v.nominal.map(format_f64),
+        start: v.start.as_ref().map(start_to_str),
+    };
+    let elem = match v.var_type {
+        t if t.is_real() => XTypeElem::Real(value),
+        VarType::Boolean => XTypeElem::Boolean(value),
+        VarType::String => XTypeElem::String(value),
+        VarType::Enumeration => XTypeElem::Enumeration(value),
+        VarType::Int32 | VarType::Int16 | VarType::Int8 | VarType::UInt16 | VarType::UInt8 => {
+            XTypeElem::Integer(value)
+        }
+        other => {
+            return Err(Error::new(
+                format!("ModelVariables/ScalarVariable[name=\"{}\"]", v.name),
+                format!("type {other:?} does not exist in FMI 2.0"),
+            ))
+        }
+    };
+    Ok(XScalarVariable {
+        name: v.name.clone(),
+        value_reference: v.value_reference.to_string(),
+        description: v.description.clone(),
+        causality: Some(causality_to_str(v.causality, FmiVersion::Fmi2)?.to_string()),
+        variability: Some(variability_to_str(v.variability).to_string()),
+        initial: v.initial.map(|i| initial_to_str(i).to_string()),
+        kind: vec![elem],
+    })
+}
+
+/// The 1-based index in `<ModelVariables>` of the variable with value reference `vr`.
+fn index_of(md: &ModelDescription, vr: u32, what: &str) -> Result<usize, Error> {
+    md.variables
+        .iter()
+        .position(|v| v.value_reference == vr)
+        .map(|i| i + 1)
+        .ok_or_else(|| {
+            Error::new(
+                format!("ModelStructure/{what}"),
+                format!("value reference {vr} names no variable"),
+            )
+        })
+}
+
+/// One list of the model structure (`what`: `Outputs`, ...), by variable index; absent if empty.
+fn unknowns_out(
+    md: &ModelDescription,
+    list: &[Unknown],
+    what: &str,
+) -> Result<Option<UnknownList>, Error> {
+    if list.is_empty() {
+        return Ok(None);
+    }
+    let mut out = Vec::new();
+    for u in list {
+        let deps = match &u.dependencies {
+            None => None,
+            Some(d) => Some(
+                d.iter()
+                    .map(|vr| index_of(md, *vr, what).map(|i| i.to_string()))
+                    .collect::<Result<Vec<_>, _>>()?
+                    .join(" "),
+            ),
+        };
+        out.push(XUnknown {
+            index: index_of(md, u.value_reference, what)?.to_string(),
+            dependencies: deps,
+            dependencies_kind: u.dependencies_kind.as_ref().map(|k| kinds_to_str(k)),
+        });
+    }
+    Ok(Some(UnknownList { unknowns: out }))
+}
+
+/// The `<CoSimulation>` element; every capability flag is written, also when false.
+fn co_simulation_out(c: &CoSimulation) -> CoSim {
+    CoSim {
+        model_identifier: c.model_identifier.clone(),
+        needs_execution_tool: Some(b2s(c.needs_execution_tool)),
+        can_handle_variable_communication_step_size: Some(b2s(
+            c.can_handle_variable_communication_step_size
+        )),
+        can_interpolate_inputs: Some(b2s(c.can_interpolate_inputs)),
+        max_output_derivative_order: Some(c.max_output_derivative_order.to_string()),
+        can_run_asynchronuously: Some(b2s(c.can_run_asynchronuously)),
+        can_be_instantiated_only_once_per_process: Some(b2s(
+            c.can_be_instantiated_only_once_per_process
+        )),
+        can_not_use_memory_management_functions: Some(b2s(
+            c.can_not_use_memory_management_functions
+        )),
+        can_get_and_set_fmu_state: Some(b2s(c.can_get_and_set_fmu_state)),
+        can_serialize_fmu_state: Some(b2s(c.can_serialize_fmu_state)),
+        provides_directional_derivative: Some(b2s(c.provides_directional_derivative)),
+    }
+}
+
+/// `<TypeDefinitions>`, absent when there are none; FMI 2.0 has one integer type.
+fn type_definitions_out(types: &[TypeDefinition]) -> Option<TypeDefinitions> {
+    if types.is_empty() {
+        return None;
+    }
+    Some(TypeDefinitions {
+        simple_types: types
+            .iter()
+            .map(|t| {
+                let a = TypeAttrs {
+                    quantity: t.quantity.clone(),
+                    unit: t.unit.clone(),
+                    min: t.min.map(format_f64),
+                    max: t.max.map(format_f64),
+                };
+                SimpleType {
+                    name: t.name.clone(),
+                    kind: match t.var_type {
+                        x if x.is_real() => SimpleTypeKind::Real(a),
+                        VarType::Boolean => SimpleTypeKind::Boolean(a),
+                        VarType::String => SimpleTypeKind::String(a),
+                        VarType::Enumeration => SimpleTypeKind::Enumeration(a),
+                        _ => SimpleTypeKind::Integer(a),
+                    },
+                }
+            })
+            .collect(),
+    })
 }
 
 /// Reads FMI 2.0 XML.
@@ -478,151 +496,181 @@ pub fn read(xml: &str) -> Result<ModelDescription, Error> {
             format!("invalid FMI 2.0 model description: {e}"),
         )
     })?;
-    let mut variables = Vec::new();
-    for (i, x) in root.model_variables.vars.iter().enumerate() {
-        let here = format!(
-            "ModelVariables/ScalarVariable[{}][name=\"{}\"]",
-            i + 1,
-            x.name
-        );
-        let vr: u32 =
-            x.value_reference.trim().parse().map_err(|_| {
-                Error::new(format!("{here}@valueReference"), "not an unsigned integer")
-            })?;
-        let (var_type, val) = match x.kind.iter().find(|k| !matches!(k, XTypeElem::Other)) {
-            Some(XTypeElem::Real(v)) => (VarType::Float64, v),
-            Some(XTypeElem::Integer(v)) => (VarType::Int32, v),
-            Some(XTypeElem::Boolean(v)) => (VarType::Boolean, v),
-            Some(XTypeElem::String(v)) => (VarType::String, v),
-            Some(XTypeElem::Enumeration(v)) => (VarType::Enumeration, v),
-            _ => {
-                return Err(Error::new(
-                    here,
-                    "no type element (Real, Integer, Boolean, String, Enumeration)",
-                ))
-            }
-        };
-        let mut v = ScalarVariable::new(&x.name, vr, var_type);
-        v.description = x.description.clone();
-        if let Some(c) = &x.causality {
-            v.causality = parse_causality(c).ok_or_else(|| {
-                Error::new(
-                    format!("{here}@causality"),
-                    format!("unknown causality '{c}'"),
-                )
-            })?;
+    let variables = root
+        .model_variables
+        .vars
+        .iter()
+        .enumerate()
+        .map(|(i, x)| variable_in(i, x))
+        .collect::<Result<Vec<_>, _>>()?;
+    let xs = &root.model_structure;
+    let model_structure = ModelStructure {
+        outputs: unknowns_in(&variables, xs.outputs.as_ref(), "Outputs")?,
+        continuous_state_derivatives: unknowns_in(
+            &variables,
+            xs.derivatives.as_ref(),
+            "Derivatives",
+        )?,
+        initial_unknowns: unknowns_in(&variables, xs.initial_unknowns.as_ref(), "InitialUnknowns")?,
+    };
+    Ok(ModelDescription {
+        fmi_version: root.fmi_version,
+        model_name: root.model_name,
+        token: root.guid,
+        description: root.description,
+        author: root.author,
+        version: root.version,
+        copyright: root.copyright,
+        license: root.license,
+        generation_tool: root.generation_tool,
+        variable_naming_convention: root.variable_naming_convention,
+        co_simulation: root.co_simulation.as_ref().map(co_simulation_in),
+        model_exchange_identifier: root.model_exchange.map(|m| m.model_identifier),
+        unit_definitions: units_in(root.unit_definitions.as_ref())?,
+        type_definitions: type_definitions_in(root.type_definitions.as_ref()),
+        log_categories: log_categories_in(root.log_categories.as_ref()),
+        default_experiment: root.default_experiment.as_ref().map(default_experiment_in),
+        variables,
+        model_structure,
+    })
+}
+
+/// The `i`-th (0-based) `<ScalarVariable>`.
+fn variable_in(i: usize, x: &XScalarVariable) -> Result<ScalarVariable, Error> {
+    let here = format!(
+        "ModelVariables/ScalarVariable[{}][name=\"{}\"]",
+        i + 1,
+        x.name
+    );
+    let vr: u32 = x
+        .value_reference
+        .trim()
+        .parse()
+        .map_err(|_| Error::new(format!("{here}@valueReference"), "not an unsigned integer"))?;
+    let (var_type, val) = match x.kind.iter().find(|k| !matches!(k, XTypeElem::Other)) {
+        Some(XTypeElem::Real(v)) => (VarType::Float64, v),
+        Some(XTypeElem::Integer(v)) => (VarType::Int32, v),
+        Some(XTypeElem::Boolean(v)) => (VarType::Boolean, v),
+        Some(XTypeElem::String(v)) => (VarType::String, v),
+        Some(XTypeElem::Enumeration(v)) => (VarType::Enumeration, v),
+        _ => {
+            return Err(Error::new(
+                here,
+                "no type element (Real, Integer, Boolean, String, Enumeration)",
+            ))
         }
-        if let Some(c) = &x.variability {
-            v.variability = parse_variability(c).ok_or_else(|| {
-                Error::new(
-                    format!("{here}@variability"),
-                    format!("unknown variability '{c}'"),
-                )
-            })?;
-        }
-        if let Some(c) = &x.initial {
-            v.initial = Some(parse_initial(c).ok_or_else(|| {
-                Error::new(format!("{here}@initial"), format!("unknown initial '{c}'"))
-            })?);
-        }
-        v.declared_type = val.declared_type.clone();
-        v.unit = val.unit.clone();
-        v.display_unit = val.display_unit.clone();
-        v.min = opt_num(&val.min, &format!("{here}@min"))?;
-        v.max = opt_num(&val.max, &format!("{here}@max"))?;
-        v.nominal = opt_num(&val.nominal, &format!("{here}@nominal"))?;
-        if let Some(s) = &val.start {
-            v.start = Some(parse_start(var_type, s).ok_or_else(|| {
-                Error::new(
-                    format!("{here}@start"),
-                    format!("'{s}' is not a valid {var_type:?}"),
-                )
-            })?);
-        }
-        variables.push(v);
+    };
+    let mut v = ScalarVariable::new(&x.name, vr, var_type);
+    v.description = x.description.clone();
+    parse_kind_attrs(
+        &mut v,
+        &here,
+        x.causality.as_ref(),
+        x.variability.as_ref(),
+        x.initial.as_ref(),
+    )?;
+    v.declared_type = val.declared_type.clone();
+    v.unit = val.unit.clone();
+    v.display_unit = val.display_unit.clone();
+    v.min = opt_num(&val.min, &format!("{here}@min"))?;
+    v.max = opt_num(&val.max, &format!("{here}@max"))?;
+    v.nominal = opt_num(&val.nominal, &format!("{here}@nominal"))?;
+    if let Some(s) = &val.start {
+        v.start = Some(parse_start(var_type, s).ok_or_else(|| {
+            Error::new(
+                format!("{here}@start"),
+                format!("'{s}' is not a valid {var_type:?}"),
+            )
+        })?);
     }
-    let vr_of = |index: &str, what: &str| -> Result<u32, Error> {
-        let i: usize = index.trim().parse().map_err(|_| {
+    Ok(v)
+}
+
+/// The value reference of the variable at 1-based `index` in `<ModelVariables>`.
+fn vr_of(variables: &[ScalarVariable], index: &str, what: &str) -> Result<u32, Error> {
+    let i: usize = index.trim().parse().map_err(|_| {
+        Error::new(
+            format!("ModelStructure/{what}"),
+            format!("index '{index}' is not an integer"),
+        )
+    })?;
+    variables
+        .get(i.wrapping_sub(1))
+        .map(|v| v.value_reference)
+        .ok_or_else(|| {
             Error::new(
                 format!("ModelStructure/{what}"),
-                format!("index '{index}' is not an integer"),
-            )
-        })?;
-        variables
-            .get(i.wrapping_sub(1))
-            .map(|v| v.value_reference)
-            .ok_or_else(|| {
-                Error::new(
-                    format!("ModelStructure/{what}"),
-                    format!(
-                        "index {i} is outside ModelVariables (1..={})",
-                        variables.len()
-                    ),
-                )
-            })
-    };
-    let unknowns = |list: &Option<UnknownList>, what: &str| -> Result<Vec<Unknown>, Error> {
-        let mut out = Vec::new();
-        for u in list.iter().flat_map(|l| l.unknowns.iter()) {
-            let dependencies = match &u.dependencies {
-                None => None,
-                Some(d) => Some(
-                    d.split_whitespace()
-                        .map(|s| vr_of(s, what))
-                        .collect::<Result<Vec<_>, _>>()?,
+                format!(
+                    "index {i} is outside ModelVariables (1..={})",
+                    variables.len()
                 ),
-            };
-            out.push(Unknown {
-                value_reference: vr_of(&u.index, what)?,
-                dependencies,
-                dependencies_kind: match &u.dependencies_kind {
-                    None => None,
-                    Some(k) => Some(parse_kinds(k).ok_or_else(|| {
-                        Error::new(
-                            format!("ModelStructure/{what}"),
-                            format!("bad dependenciesKind '{k}'"),
-                        )
-                    })?),
-                },
-            });
-        }
-        Ok(out)
-    };
-    let model_structure = ModelStructure {
-        outputs: unknowns(&root.model_structure.outputs, "Outputs")?,
-        continuous_state_derivatives: unknowns(&root.model_structure.derivatives, "Derivatives")?,
-        initial_unknowns: unknowns(&root.model_structure.initial_unknowns, "InitialUnknowns")?,
-    };
-    let co_simulation = match &root.co_simulation {
-        None => None,
-        Some(c) => Some(CoSimulation {
-            model_identifier: c.model_identifier.clone(),
-            needs_execution_tool: flag(&c.needs_execution_tool),
-            can_handle_variable_communication_step_size: flag(
-                &c.can_handle_variable_communication_step_size,
+            )
+        })
+}
+
+/// One list of the model structure (`what`: `Outputs`, ...), indices turned into value
+/// references.
+fn unknowns_in(
+    variables: &[ScalarVariable],
+    list: Option<&UnknownList>,
+    what: &str,
+) -> Result<Vec<Unknown>, Error> {
+    let mut out = Vec::new();
+    for u in list.iter().flat_map(|l| l.unknowns.iter()) {
+        let dependencies = match &u.dependencies {
+            None => None,
+            Some(d) => Some(
+                d.split_whitespace()
+                    .map(|s| vr_of(variables, s, what))
+                    .collect::<Result<Vec<_>, _>>()?,
             ),
-            can_interpolate_inputs: flag(&c.can_interpolate_inputs),
-            max_output_derivative_order: c
-                .max_output_derivative_order
-                .as_deref()
-                .and_then(|s| s.trim().parse().ok())
-                .unwrap_or(0),
-            can_run_asynchronuously: flag(&c.can_run_asynchronuously),
-            can_be_instantiated_only_once_per_process: flag(
-                &c.can_be_instantiated_only_once_per_process,
-            ),
-            can_not_use_memory_management_functions: flag(
-                &c.can_not_use_memory_management_functions,
-            ),
-            can_get_and_set_fmu_state: flag(&c.can_get_and_set_fmu_state),
-            can_serialize_fmu_state: flag(&c.can_serialize_fmu_state),
-            provides_directional_derivative: flag(&c.provides_directional_derivative),
-            ..Default::default()
-        }),
-    };
-    let type_definitions = root
-        .type_definitions
-        .iter()
+        };
+        out.push(Unknown {
+            value_reference: vr_of(variables, &u.index, what)?,
+            dependencies,
+            dependencies_kind: match &u.dependencies_kind {
+                None => None,
+                Some(k) => Some(parse_kinds(k).ok_or_else(|| {
+                    Error::new(
+                        format!("ModelStructure/{what}"),
+                        format!("bad dependenciesKind '{k}'"),
+                    )
+                })?),
+            },
+        });
+    }
+    Ok(out)
+}
+
+/// The `<CoSimulation>` element; absent or unreadable flags are false.
+fn co_simulation_in(c: &CoSim) -> CoSimulation {
+    CoSimulation {
+        model_identifier: c.model_identifier.clone(),
+        needs_execution_tool: flag(&c.needs_execution_tool),
+        can_handle_variable_communication_step_size: flag(
+            &c.can_handle_variable_communication_step_size,
+        ),
+        can_interpolate_inputs: flag(&c.can_interpolate_inputs),
+        max_output_derivative_order: c
+            .max_output_derivative_order
+            .as_deref()
+            .and_then(|s| s.trim().parse().ok())
+            .unwrap_or(0),
+        can_run_asynchronuously: flag(&c.can_run_asynchronuously),
+        can_be_instantiated_only_once_per_process: flag(
+            &c.can_be_instantiated_only_once_per_process,
+        ),
+        can_not_use_memory_management_functions: flag(&c.can_not_use_memory_management_functions),
+        can_get_and_set_fmu_state: flag(&c.can_get_and_set_fmu_state),
+        can_serialize_fmu_state: flag(&c.can_serialize_fmu_state),
+        provides_directional_derivative: flag(&c.provides_directional_derivative),
+        ..Default::default()
+    }
+}
+
+/// `<TypeDefinitions>`; unreadable limits are left out.
+fn type_definitions_in(t: Option<&TypeDefinitions>) -> Vec<TypeDefinition> {
+    t.iter()
         .flat_map(|t| t.simple_types.iter())
         .map(|s| {
             let (var_type, a) = match &s.kind {
@@ -641,27 +689,7 @@ pub fn read(xml: &str) -> Result<ModelDescription, Error> {
                 max: a.max.as_deref().and_then(parse_f64),
             }
         })
-        .collect();
-    Ok(ModelDescription {
-        fmi_version: root.fmi_version,
-        model_name: root.model_name,
-        token: root.guid,
-        description: root.description,
-        author: root.author,
-        version: root.version,
-        copyright: root.copyright,
-        license: root.license,
-        generation_tool: root.generation_tool,
-        variable_naming_convention: root.variable_naming_convention,
-        co_simulation,
-        model_exchange_identifier: root.model_exchange.map(|m| m.model_identifier),
-        unit_definitions: units_in(root.unit_definitions.as_ref())?,
-        type_definitions,
-        log_categories: log_categories_in(root.log_categories.as_ref()),
-        default_experiment: root.default_experiment.as_ref().map(default_experiment_in),
-        variables,
-        model_structure,
-    })
+        .collect()
 }
 
 fn flag(s: &Option<String>) -> bool {

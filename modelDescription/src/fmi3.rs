@@ -366,49 +366,79 @@ fn unknown_out(u: &Unknown) -> XUnknown {
 
 /// Writes FMI 3.0 XML.
 pub fn write(md: &ModelDescription) -> Result<String, Error> {
-    let mut vars = Vec::new();
-    for v in &md.variables {
-        let mut a = XVarAttrs {
-            name: v.name.clone(),
-            value_reference: v.value_reference.to_string(),
-            description: v.description.clone(),
-            causality: Some(causality_to_str(v.causality, FmiVersion::Fmi3)?.to_string()),
-            variability: Some(variability_to_str(v.variability).to_string()),
-            initial: v.initial.map(|i| initial_to_str(i).to_string()),
-            declared_type: v.declared_type.clone(),
-            unit: v.unit.clone(),
-            display_unit: v.display_unit.clone(),
-            min: v.min.map(|x| num_for(v.var_type, x)),
-            max: v.max.map(|x| num_for(v.var_type, x)),
-            nominal: v.nominal.map(format_f64),
-            ..Default::default()
-        };
-        match (&v.start, v.var_type) {
-            (Some(s), VarType::String | VarType::Binary) => a.start_elems.push(XStart {
-                value: start_to_str(s),
-            }),
-            (Some(s), _) => a.start = Some(start_to_str(s)),
-            (None, _) => {}
-        }
-        vars.push(match v.var_type {
-            VarType::Float64 => XVar::Float64(a),
-            VarType::Float32 => XVar::Float32(a),
-            VarType::Int64 => XVar::Int64(a),
-            VarType::Int32 => XVar::Int32(a),
-            VarType::Int16 => XVar::Int16(a),
-            VarType::Int8 => XVar::Int8(a),
-            VarType::UInt64 => XVar::UInt64(a),
-            VarType::UInt32 => XVar::UInt32(a),
-            VarType::UInt16 => XVar::UInt16(a),
-            VarType::UInt8 => XVar::UInt8(a),
-            VarType::Boolean => XVar::Boolean(a),
-            VarType::String => XVar::String(a),
-            VarType::Binary => XVar::Binary(a),
-            VarType::Enumeration => XVar::Enumeration(a),
-            VarType::Clock => XVar::Clock(a),
-        });
+    let vars = md
+        .variables
+        .iter()
+        .map(variable_out)
+        .collect::<Result<Vec<_>, _>>()?;
+    let root = Root {
+        fmi_version: "3.0".into(),
+        model_name: md.model_name.clone(),
+        instantiation_token: md.token.clone(),
+        description: md.description.clone(),
+        author: md.author.clone(),
+        version: md.version.clone(),
+        copyright: md.copyright.clone(),
+        license: md.license.clone(),
+        generation_tool: md.generation_tool.clone(),
+        variable_naming_convention: md.variable_naming_convention.clone(),
+        model_exchange: None,
+        co_simulation: md.co_simulation.as_ref().map(co_simulation_out),
+        unit_definitions: units_out(&md.unit_definitions),
+        type_definitions: type_definitions_out(&md.type_definitions),
+        log_categories: log_categories_out(&md.log_categories),
+        default_experiment: md.default_experiment.as_ref().map(default_experiment_out),
+        model_variables: ModelVariables { vars },
+        model_structure: model_structure_out(&md.model_structure),
+    };
+    serialize_root(&root)
+}
+
+/// One variable as its typed element (`<Float64>`, `<String>` with a `<Start>` child, ...).
+fn variable_out(v: &ScalarVariable) -> Result<XVar, Error> {
+    let mut a = XVarAttrs {
+        name: v.name.clone(),
+        value_reference: v.value_reference.to_string(),
+        description: v.description.clone(),
+        causality: Some(causality_to_str(v.causality, FmiVersion::Fmi3)?.to_string()),
+        variability: Some(variability_to_str(v.variability).to_string()),
+        initial: v.initial.map(|i| initial_to_str(i).to_string()),
+        declared_type: v.declared_type.clone(),
+        unit: v.unit.clone(),
+        display_unit: v.display_unit.clone(),
+        min: v.min.map(|x| num_for(v.var_type, x)),
+        max: v.max.map(|x| num_for(v.var_type, x)),
+        nominal: v.nominal.map(format_f64),
+        ..Default::default()
+    };
+    match (&v.start, v.var_type) {
+        (Some(s), VarType::String | VarType::Binary) => a.start_elems.push(XStart {
+            value: start_to_str(s),
+        }),
+        (Some(s), _) => a.start = Some(start_to_str(s)),
+        (None, _) => {}
     }
-    let ms = &md.model_structure;
+    Ok(match v.var_type {
+        VarType::Float64 => XVar::Float64(a),
+        VarType::Float32 => XVar::Float32(a),
+        VarType::Int64 => XVar::Int64(a),
+        VarType::Int32 => XVar::Int32(a),
+        VarType::Int16 => XVar::Int16(a),
+        VarType::Int8 => XVar::Int8(a),
+        VarType::UInt64 => XVar::UInt64(a),
+        VarType::UInt32 => XVar::UInt32(a),
+        VarType::UInt16 => XVar::UInt16(a),
+        VarType::UInt8 => XVar::UInt8(a),
+        VarType::Boolean => XVar::Boolean(a),
+        VarType::String => XVar::String(a),
+        VarType::Binary => XVar::Binary(a),
+        VarType::Enumeration => XVar::Enumeration(a),
+        VarType::Clock => XVar::Clock(a),
+    })
+}
+
+/// The model structure: outputs, then continuous-state derivatives, then initial unknowns.
+fn model_structure_out(ms: &ModelStructure) -> XModelStructure {
     let mut unknowns: Vec<XUnknownElem> = ms
         .outputs
         .iter()
@@ -424,76 +454,64 @@ pub fn write(md: &ModelDescription) -> Result<String, Error> {
             .iter()
             .map(|u| XUnknownElem::InitialUnknown(unknown_out(u))),
     );
-    let root = Root {
-        fmi_version: "3.0".into(),
-        model_name: md.model_name.clone(),
-        instantiation_token: md.token.clone(),
-        description: md.description.clone(),
-        author: md.author.clone(),
-        version: md.version.clone(),
-        copyright: md.copyright.clone(),
-        license: md.license.clone(),
-        generation_tool: md.generation_tool.clone(),
-        variable_naming_convention: md.variable_naming_convention.clone(),
-        model_exchange: None,
-        co_simulation: md.co_simulation.as_ref().map(|c| CoSim {
-            model_identifier: c.model_identifier.clone(),
-            needs_execution_tool: Some(b2s(c.needs_execution_tool)),
-            can_be_instantiated_only_once_per_process: Some(b2s(
-                c.can_be_instantiated_only_once_per_process
-            )),
-            can_get_and_set_fmu_state: Some(b2s(c.can_get_and_set_fmu_state)),
-            can_serialize_fmu_state: Some(b2s(c.can_serialize_fmu_state)),
-            provides_directional_derivatives: Some(b2s(c.provides_directional_derivative)),
-            provides_adjoint_derivatives: Some(b2s(c.provides_adjoint_derivatives)),
-            provides_per_element_dependencies: Some(b2s(false)),
-            can_handle_variable_communication_step_size: Some(b2s(
-                c.can_handle_variable_communication_step_size
-            )),
-            fixed_internal_step_size: c.fixed_internal_step_size.map(format_f64),
-            max_output_derivative_order: Some(c.max_output_derivative_order.to_string()),
-            provides_intermediate_update: Some(b2s(c.provides_intermediate_update)),
-            might_return_early_from_do_step: Some(b2s(c.might_return_early_from_do_step)),
-            can_return_early_after_intermediate_update: Some(b2s(
-                c.can_return_early_after_intermediate_update
-            )),
-            has_event_mode: Some(b2s(c.has_event_mode)),
-            provides_evaluate_discrete_states: Some(b2s(false)),
-        }),
-        unit_definitions: units_out(&md.unit_definitions),
-        type_definitions: if md.type_definitions.is_empty() {
-            None
-        } else {
-            Some(TypeDefinitions {
-                types: md
-                    .type_definitions
-                    .iter()
-                    .map(|t| {
-                        let a = TypeAttrs {
-                            name: t.name.clone(),
-                            quantity: t.quantity.clone(),
-                            unit: t.unit.clone(),
-                            min: t.min.map(format_f64),
-                            max: t.max.map(format_f64),
-                        };
-                        match t.var_type {
-                            VarType::Float64 => XTypeDef::Float64Type(a),
-                            VarType::Float32 => XTypeDef::Float32Type(a),
-                            VarType::Boolean => XTypeDef::BooleanType(a),
-                            VarType::String => XTypeDef::StringType(a),
-                            VarType::Enumeration => XTypeDef::EnumerationType(a),
-                            _ => XTypeDef::Int32Type(a),
-                        }
-                    })
-                    .collect(),
+    XModelStructure { unknowns }
+}
+
+/// The `<CoSimulation>` element; every capability flag is written, also when false.
+fn co_simulation_out(c: &CoSimulation) -> CoSim {
+    CoSim {
+        model_identifier: c.model_identifier.clone(),
+        needs_execution_tool: Some(b2s(c.needs_execution_tool)),
+        can_be_instantiated_only_once_per_process: Some(b2s(
+            c.can_be_instantiated_only_once_per_process
+        )),
+        can_get_and_set_fmu_state: Some(b2s(c.can_get_and_set_fmu_state)),
+        can_serialize_fmu_state: Some(b2s(c.can_serialize_fmu_state)),
+        provides_directional_derivatives: Some(b2s(c.provides_directional_derivative)),
+        provides_adjoint_derivatives: Some(b2s(c.provides_adjoint_derivatives)),
+        provides_per_element_dependencies: Some(b2s(false)),
+        can_handle_variable_communication_step_size: Some(b2s(
+            c.can_handle_variable_communication_step_size
+        )),
+        fixed_internal_step_size: c.fixed_internal_step_size.map(format_f64),
+        max_output_derivative_order: Some(c.max_output_derivative_order.to_string()),
+        provides_intermediate_update: Some(b2s(c.provides_intermediate_update)),
+        might_return_early_from_do_step: Some(b2s(c.might_return_early_from_do_step)),
+        can_return_early_after_intermediate_update: Some(b2s(
+            c.can_return_early_after_intermediate_update
+        )),
+        has_event_mode: Some(b2s(c.has_event_mode)),
+        provides_evaluate_discrete_states: Some(b2s(false)),
+    }
+}
+
+/// `<TypeDefinitions>`, absent when there are none.
+fn type_definitions_out(types: &[TypeDefinition]) -> Option<TypeDefinitions> {
+    if types.is_empty() {
+        return None;
+    }
+    Some(TypeDefinitions {
+        types: types
+            .iter()
+            .map(|t| {
+                let a = TypeAttrs {
+                    name: t.name.clone(),
+                    quantity: t.quantity.clone(),
+                    unit: t.unit.clone(),
+                    min: t.min.map(format_f64),
+                    max: t.max.map(format_f64),
+                };
+                match t.var_type {
+                    VarType::Float64 => XTypeDef::Float64Type(a),
+                    VarType::Float32 => XTypeDef::Float32Type(a),
+                    VarType::Boolean => XTypeDef::BooleanType(a),
+                    VarType::String => XTypeDef::StringType(a),
+                    VarType::Enumeration => XTypeDef::EnumerationType(a),
+                    _ => XTypeDef::Int32Type(a),
+                }
             })
-        },
-        log_categories: log_categories_out(&md.log_categories),
-        default_experiment: md.default_experiment.as_ref().map(default_experiment_out),
-        model_variables: ModelVariables { vars },
-        model_structure: XModelStructure { unknowns },
-    };
-    serialize_root(&root)
+            .collect(),
+    })
 }
 
 /// Reads FMI 3.0 XML.
@@ -504,82 +522,103 @@ pub fn read(xml: &str) -> Result<ModelDescription, Error> {
             format!("invalid FMI 3.0 model description: {e}"),
         )
     })?;
-    let mut variables = Vec::new();
-    for (i, x) in root.model_variables.vars.iter().enumerate() {
-        let (var_type, a) = match x {
-            XVar::Float64(a) => (VarType::Float64, a),
-            XVar::Float32(a) => (VarType::Float32, a),
-            XVar::Int64(a) => (VarType::Int64, a),
-            XVar::Int32(a) => (VarType::Int32, a),
-            XVar::Int16(a) => (VarType::Int16, a),
-            XVar::Int8(a) => (VarType::Int8, a),
-            XVar::UInt64(a) => (VarType::UInt64, a),
-            XVar::UInt32(a) => (VarType::UInt32, a),
-            XVar::UInt16(a) => (VarType::UInt16, a),
-            XVar::UInt8(a) => (VarType::UInt8, a),
-            XVar::Boolean(a) => (VarType::Boolean, a),
-            XVar::String(a) => (VarType::String, a),
-            XVar::Binary(a) => (VarType::Binary, a),
-            XVar::Enumeration(a) => (VarType::Enumeration, a),
-            XVar::Clock(a) => (VarType::Clock, a),
-        };
-        let here = format!(
-            "ModelVariables/{var_type:?}[{}][name=\"{}\"]",
-            i + 1,
-            a.name
-        );
-        let vr: u32 =
-            a.value_reference.trim().parse().map_err(|_| {
-                Error::new(format!("{here}@valueReference"), "not an unsigned integer")
-            })?;
-        let mut v = ScalarVariable::new(&a.name, vr, var_type);
-        v.description = a.description.clone();
-        if let Some(c) = &a.causality {
-            v.causality = parse_causality(c).ok_or_else(|| {
+    let variables = root
+        .model_variables
+        .vars
+        .iter()
+        .enumerate()
+        .map(|(i, x)| variable_in(i, x))
+        .collect::<Result<Vec<_>, _>>()?;
+    let model_structure = model_structure_in(&root.model_structure)?;
+    Ok(ModelDescription {
+        fmi_version: root.fmi_version,
+        model_name: root.model_name,
+        token: root.instantiation_token,
+        description: root.description,
+        author: root.author,
+        version: root.version,
+        copyright: root.copyright,
+        license: root.license,
+        generation_tool: root.generation_tool,
+        variable_naming_convention: root.variable_naming_convention,
+        co_simulation: root.co_simulation.as_ref().map(co_simulation_in),
+        model_exchange_identifier: root.model_exchange.map(|m| m.model_identifier),
+        unit_definitions: units_in(root.unit_definitions.as_ref())?,
+        type_definitions: type_definitions_in(root.type_definitions.as_ref()),
+        log_categories: log_categories_in(root.log_categories.as_ref()),
+        default_experiment: root.default_experiment.as_ref().map(default_experiment_in),
+        variables,
+        model_structure,
+    })
+}
+
+/// The `i`-th (0-based) element of `<ModelVariables>`.
+fn variable_in(i: usize, x: &XVar) -> Result<ScalarVariable, Error> {
+    let (var_type, a) = match x {
+        XVar::Float64(a) => (VarType::Float64, a),
+        XVar::Float32(a) => (VarType::Float32, a),
+        XVar::Int64(a) => (VarType::Int64, a),
+        XVar::Int32(a) => (VarType::Int32, a),
+        XVar::Int16(a) => (VarType::Int16, a),
+        XVar::Int8(a) => (VarType::Int8, a),
+        XVar::UInt64(a) => (VarType::UInt64, a),
+        XVar::UInt32(a) => (VarType::UInt32, a),
+        XVar::UInt16(a) => (VarType::UInt16, a),
+        XVar::UInt8(a) => (VarType::UInt8, a),
+        XVar::Boolean(a) => (VarType::Boolean, a),
+        XVar::String(a) => (VarType::String, a),
+        XVar::Binary(a) => (VarType::Binary, a),
+        XVar::Enumeration(a) => (VarType::Enumeration, a),
+        XVar::Clock(a) => (VarType::Clock, a),
+    };
+    let here = format!(
+        "ModelVariables/{var_type:?}[{}][name=\"{}\"]",
+        i + 1,
+        a.name
+    );
+    let vr: u32 = a
+        .value_reference
+        .trim()
+        .parse()
+        .map_err(|_| Error::new(format!("{here}@valueReference"), "not an unsigned integer"))?;
+    let mut v = ScalarVariable::new(&a.name, vr, var_type);
+    v.description = a.description.clone();
+    parse_kind_attrs(
+        &mut v,
+        &here,
+        a.causality.as_ref(),
+        a.variability.as_ref(),
+        a.initial.as_ref(),
+    )?;
+    v.declared_type = a.declared_type.clone();
+    v.unit = a.unit.clone();
+    v.display_unit = a.display_unit.clone();
+    v.min = opt_num(&a.min, &format!("{here}@min"))?;
+    v.max = opt_num(&a.max, &format!("{here}@max"))?;
+    v.nominal = opt_num(&a.nominal, &format!("{here}@nominal"))?;
+    v.is_array = !a.dimensions.is_empty();
+    let start = a
+        .start
+        .clone()
+        .or_else(|| a.start_elems.first().map(|s| s.value.clone()));
+    if let Some(s) = start {
+        if var_type != VarType::Clock {
+            v.start = Some(parse_start(var_type, &s).ok_or_else(|| {
                 Error::new(
-                    format!("{here}@causality"),
-                    format!("unknown causality '{c}'"),
+                    format!("{here}@start"),
+                    format!("'{s}' is not a valid {var_type:?}"),
                 )
-            })?;
-        }
-        if let Some(c) = &a.variability {
-            v.variability = parse_variability(c).ok_or_else(|| {
-                Error::new(
-                    format!("{here}@variability"),
-                    format!("unknown variability '{c}'"),
-                )
-            })?;
-        }
-        if let Some(c) = &a.initial {
-            v.initial = Some(parse_initial(c).ok_or_else(|| {
-                Error::new(format!("{here}@initial"), format!("unknown initial '{c}'"))
             })?);
         }
-        v.declared_type = a.declared_type.clone();
-        v.unit = a.unit.clone();
-        v.display_unit = a.display_unit.clone();
-        v.min = opt_num(&a.min, &format!("{here}@min"))?;
-        v.max = opt_num(&a.max, &format!("{here}@max"))?;
-        v.nominal = opt_num(&a.nominal, &format!("{here}@nominal"))?;
-        v.is_array = !a.dimensions.is_empty();
-        let start = a
-            .start
-            .clone()
-            .or_else(|| a.start_elems.first().map(|s| s.value.clone()));
-        if let Some(s) = start {
-            if var_type != VarType::Clock {
-                v.start = Some(parse_start(var_type, &s).ok_or_else(|| {
-                    Error::new(
-                        format!("{here}@start"),
-                        format!("'{s}' is not a valid {var_type:?}"),
-                    )
-                })?);
-            }
-        }
-        variables.push(v);
     }
+    Ok(v)
+}
+
+/// The model structure; clocked states and event indicators are not part of
+/// [`ModelStructure`] and are skipped.
+fn model_structure_in(xs: &XModelStructure) -> Result<ModelStructure, Error> {
     let mut ms = ModelStructure::default();
-    for u in &root.model_structure.unknowns {
+    for u in &xs.unknowns {
         let (list, x, what) = match u {
             XUnknownElem::Output(x) => (&mut ms.outputs, x, "Output"),
             XUnknownElem::ContinuousStateDerivative(x) => (
@@ -590,35 +629,47 @@ pub fn read(xml: &str) -> Result<ModelDescription, Error> {
             XUnknownElem::InitialUnknown(x) => (&mut ms.initial_unknowns, x, "InitialUnknown"),
             XUnknownElem::ClockedState(_) | XUnknownElem::EventIndicator(_) => continue,
         };
-        let here = format!(
-            "ModelStructure/{what}[valueReference=\"{}\"]",
-            x.value_reference
-        );
-        let parse_vr = |s: &str| -> Result<u32, Error> {
-            s.trim()
-                .parse()
-                .map_err(|_| Error::new(here.clone(), format!("'{s}' is not a value reference")))
-        };
-        list.push(Unknown {
-            value_reference: parse_vr(&x.value_reference)?,
-            dependencies: match &x.dependencies {
-                None => None,
-                Some(d) => Some(
-                    d.split_whitespace()
-                        .map(parse_vr)
-                        .collect::<Result<Vec<_>, _>>()?,
-                ),
-            },
-            dependencies_kind: match &x.dependencies_kind {
-                None => None,
-                Some(k) => Some(parse_kinds(k).ok_or_else(|| {
-                    Error::new(here.clone(), format!("bad dependenciesKind '{k}'"))
-                })?),
-            },
-        });
+        list.push(unknown_in(x, what)?);
     }
+    Ok(ms)
+}
+
+/// One unknown of kind `what` (`Output`, ...), value references as written.
+fn unknown_in(x: &XUnknown, what: &str) -> Result<Unknown, Error> {
+    let here = format!(
+        "ModelStructure/{what}[valueReference=\"{}\"]",
+        x.value_reference
+    );
+    let parse_vr = |s: &str| -> Result<u32, Error> {
+        s.trim()
+            .parse()
+            .map_err(|_| Error::new(here.clone(), format!("'{s}' is not a value reference")))
+    };
+    Ok(Unknown {
+        value_reference: parse_vr(&x.value_reference)?,
+        dependencies: match &x.dependencies {
+            None => None,
+            Some(d) => Some(
+                d.split_whitespace()
+                    .map(parse_vr)
+                    .collect::<Result<Vec<_>, _>>()?,
+            ),
+        },
+        dependencies_kind: match &x.dependencies_kind {
+            None => None,
+            Some(k) => {
+                Some(parse_kinds(k).ok_or_else(|| {
+                    Error::new(here.clone(), format!("bad dependenciesKind '{k}'"))
+                })?)
+            }
+        },
+    })
+}
+
+/// The `<CoSimulation>` element; absent or unreadable flags are false.
+fn co_simulation_in(c: &CoSim) -> CoSimulation {
     let flag = |s: &Option<String>| s.as_deref().and_then(parse_bool).unwrap_or(false);
-    let co_simulation = root.co_simulation.as_ref().map(|c| CoSimulation {
+    CoSimulation {
         model_identifier: c.model_identifier.clone(),
         needs_execution_tool: flag(&c.needs_execution_tool),
         can_handle_variable_communication_step_size: flag(
@@ -644,10 +695,12 @@ pub fn read(xml: &str) -> Result<ModelDescription, Error> {
         provides_intermediate_update: flag(&c.provides_intermediate_update),
         fixed_internal_step_size: c.fixed_internal_step_size.as_deref().and_then(parse_f64),
         ..Default::default()
-    });
-    let type_definitions = root
-        .type_definitions
-        .iter()
+    }
+}
+
+/// `<TypeDefinitions>`; unreadable limits are left out.
+fn type_definitions_in(t: Option<&TypeDefinitions>) -> Vec<TypeDefinition> {
+    t.iter()
         .flat_map(|t| t.types.iter())
         .map(|t| {
             let (var_type, a) = match t {
@@ -676,25 +729,5 @@ pub fn read(xml: &str) -> Result<ModelDescription, Error> {
                 max: a.max.as_deref().and_then(parse_f64),
             }
         })
-        .collect();
-    Ok(ModelDescription {
-        fmi_version: root.fmi_version,
-        model_name: root.model_name,
-        token: root.instantiation_token,
-        description: root.description,
-        author: root.author,
-        version: root.version,
-        copyright: root.copyright,
-        license: root.license,
-        generation_tool: root.generation_tool,
-        variable_naming_convention: root.variable_naming_convention,
-        co_simulation,
-        model_exchange_identifier: root.model_exchange.map(|m| m.model_identifier),
-        unit_definitions: units_in(root.unit_definitions.as_ref())?,
-        type_definitions,
-        log_categories: log_categories_in(root.log_categories.as_ref()),
-        default_experiment: root.default_experiment.as_ref().map(default_experiment_in),
-        variables,
-        model_structure: ms,
-    })
+        .collect()
 }

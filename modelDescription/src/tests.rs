@@ -194,3 +194,31 @@ fn errors_name_the_element() {
     let e = ModelDescription::from_xml("<fmiModelDescription fmiVersion=\"2.0\" ").unwrap_err();
     assert!(!e.problem.is_empty());
 }
+
+/// The written XML is part of the FMUs (and of their checksums in packed SSPs): a change of
+/// the writer must be deliberate. `MD_BLESS=1` rewrites the expected files.
+#[test]
+fn sample_is_written_byte_for_byte_as_expected() {
+    for (v, expected, file) in [
+        (
+            FmiVersion::Fmi2,
+            include_str!("../tests/golden/sample.fmi2.xml"),
+            "sample.fmi2.xml",
+        ),
+        (
+            FmiVersion::Fmi3,
+            include_str!("../tests/golden/sample.fmi3.xml"),
+            "sample.fmi3.xml",
+        ),
+    ] {
+        let xml = sample().to_xml(v).unwrap();
+        if std::env::var_os("MD_BLESS").is_some() {
+            let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("tests/golden")
+                .join(file);
+            std::fs::write(p, &xml).unwrap();
+            continue;
+        }
+        assert_eq!(xml, expected, "{v:?}");
+    }
+}

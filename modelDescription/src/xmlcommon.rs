@@ -344,3 +344,36 @@ pub(crate) fn serialize_root<T: Serialize>(root: &T) -> Result<String, Error> {
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"
     ))
 }
+
+/// Sets causality, variability and initial of `v` from the attributes of its element `here`
+/// (the same attributes in FMI 2.0 and 3.0); unknown values are errors that name the attribute.
+pub(crate) fn parse_kind_attrs(
+    v: &mut ScalarVariable,
+    here: &str,
+    causality: Option<&String>,
+    variability: Option<&String>,
+    initial: Option<&String>,
+) -> Result<(), Error> {
+    if let Some(c) = causality {
+        v.causality = parse_causality(c).ok_or_else(|| {
+            Error::new(
+                format!("{here}@causality"),
+                format!("unknown causality '{c}'"),
+            )
+        })?;
+    }
+    if let Some(c) = variability {
+        v.variability = parse_variability(c).ok_or_else(|| {
+            Error::new(
+                format!("{here}@variability"),
+                format!("unknown variability '{c}'"),
+            )
+        })?;
+    }
+    if let Some(c) = initial {
+        v.initial = Some(parse_initial(c).ok_or_else(|| {
+            Error::new(format!("{here}@initial"), format!("unknown initial '{c}'"))
+        })?);
+    }
+    Ok(())
+}
