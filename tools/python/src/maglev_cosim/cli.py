@@ -1,4 +1,4 @@
-"""`python -m maglev_cosim <command>`: validate, run, crosscheck, plot."""
+"""`python -m maglev_cosim <command>`: validate, run, crosscheck, sweep, plot."""
 
 from __future__ import annotations
 
@@ -97,7 +97,22 @@ def build_parser() -> argparse.ArgumentParser:
                    help="do not compare the FMI 2.0 and 3.0 results with each other")
     add_run_options(c)
 
-    p = sub.add_parser("plot", help="result CSV -> PNG figures")
+    sw = sub.add_parser("sweep", help="parameter sweep / Monte Carlo of a system on dask.distributed")
+    sw.add_argument("spec", help="the sweep specification (TOML; see tools/python/README.md)")
+    sw.add_argument("--out", required=True,
+                    help="output folder (results.csv, plots; re-run with the same folder to resume)")
+    sw.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                    help="an existing Dask scheduler (default: a new LocalCluster)")
+    sw.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per core)")
+    sw.add_argument("--serial", action="store_true", help="run in this process, without Dask")
+    sw.add_argument("--keep-results", action="store_true",
+                    help="keep every run's result CSV in OUT/runs/ (workers must see OUT)")
+    sw.add_argument("--retry-failed", action="store_true",
+                    help="on resume, run again the runs that failed before")
+    sw.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sw.add_argument("--no-plots", action="store_true", help="results table only")
+
+    p = sub.add_parser("plot", help="result file (CSV or Parquet) -> PNG figures")
     p.add_argument("csv")
     p.add_argument("--out", help="folder for the PNGs (default: next to the CSV)")
     p.add_argument("--signals", nargs="+", help="columns (comp.var, var or patterns) to plot")
@@ -178,6 +193,19 @@ def main(argv: Optional[List[str]] = None) -> int:
                 print(rep.text())
                 ok &= rep.ok
             return 0 if ok else 1
+
+        if ns.cmd == "sweep":
+            from .sweep import run_sweep
+            if ns.workers is not None and ns.workers < 1:
+                raise CosimError("", "--workers", "must be at least 1")
+            s = run_sweep(ns.spec, ns.out, scheduler=ns.scheduler, workers=ns.workers,
+                          serial=ns.serial, keep_results=ns.keep_results,
+                          retry_failed=ns.retry_failed, progress=not ns.no_progress,
+                          plots=not ns.no_plots)
+            print(s.text(), file=sys.stderr)
+            for pth in [s.results, *s.outputs]:
+                print(pth)
+            return 0
 
         if ns.cmd == "plot":
             from .plot import plot_csv
