@@ -40,7 +40,11 @@ class Journal:
 
     def append(self, rec: Dict):
         if self._f is None:
+            cut = self.path.is_file() and not self.path.read_bytes().endswith(b"\n") \
+                and self.path.stat().st_size > 0
             self._f = open(self.path, "a")
+            if cut:  # end the line an interruption cut short, so the next record stands alone
+                self._f.write("\n")
         self._f.write(json.dumps(rec, allow_nan=True) + "\n")
         self._f.flush()
         self.records[rec["key"]] = rec
