@@ -187,7 +187,14 @@ impl Fmu {
     /// location, the binary's path or a function name) and the problem.
     pub fn load(path: impl AsRef<Path>) -> Result<Arc<Fmu>> {
         let path = path.as_ref();
-        let file = path.display().to_string();
+        Self::load_as(path, path.display().to_string())
+    }
+
+    /// As [`Fmu::load`], with the FMU named `file` in every message (load errors and the
+    /// errors of its instances): a system names its FMUs by archive and component, not by the
+    /// temporary folder it unpacked them into.
+    pub fn load_as(path: impl AsRef<Path>, file: String) -> Result<Arc<Fmu>> {
+        let path = path.as_ref();
         let f = std::fs::File::open(path).map_err(|e| io_err(&file, "", "cannot open", e))?;
         let mut zip =
             zip::ZipArchive::new(f).map_err(|e| io_err(&file, "", "not a zip archive", e))?;
@@ -323,14 +330,7 @@ impl Fmu {
     /// The declared unit of a variable (its own or its declared type's).
     #[must_use]
     pub fn unit_of(&self, v: &ScalarVariable) -> Option<String> {
-        v.unit.clone().or_else(|| {
-            let t = v.declared_type.as_ref()?;
-            self.md
-                .type_definitions
-                .iter()
-                .find(|d| &d.name == t)
-                .and_then(|d| d.unit.clone())
-        })
+        crate::connectors::unit_of(&self.md, v)
     }
 
     /// Inputs of the model, in model-description order.

@@ -3,12 +3,15 @@
 //!
 //! - [`fmu`]: load an FMU (unzip, parse `modelDescription.xml`, `dlopen`, resolve functions)
 //!   and drive instances.
-//! - [`ssp`]: read SSP systems, quick mode, pack deterministic `.ssp` archives.
+//! - [`ssp`]: read SSP systems, quick mode.
+//! - [`connectors`]: the `ssd:Connectors` an FMU implies, and the check of declared ones.
+//! - [`pack`]: deterministic `.ssp` archives whose Connectors come from their FMUs.
 //! - [`graph`]: the evaluation order from connections and direct feedthrough.
 //! - [`master`]: the fixed-step Gauss–Seidel / Jacobi master (semantics documented there).
 //! - [`input`]: CSV time series for unconnected inputs.
 //! - [`info`]: `cosim info` / `cosim check`.
 
+pub mod connectors;
 pub mod error;
 mod ffi;
 pub mod fmu;
@@ -16,10 +19,12 @@ pub mod graph;
 pub mod info;
 pub mod input;
 pub mod master;
+pub mod pack;
 pub mod ssp;
 mod xml;
 
 pub use error::{Error, Result};
 pub use fmu::{Fmu, Instance, LogLevel, StepOutcome, ValueKind};
 pub use master::{run_description, run_file, Algorithm, Options, Simulation, Summary, System};
-pub use ssp::{pack_examples, pack_ssp, SystemDescription};
+pub use pack::{pack_examples, pack_ssp};
+pub use ssp::SystemDescription;

@@ -1,6 +1,6 @@
 //! SSP 1.0 system descriptions: `.ssp` archives and bare `.ssd` files (with their `.ssv`
-//! parameter sets), the quick mode that wires FMUs by matching names, and the deterministic
-//! `.ssp` packer.
+//! parameter sets), and the quick mode that wires FMUs by matching names. Packing is in
+//! [`crate::pack`], Connectors against FMUs in [`crate::connectors`].
 //!
 //! Elements and attributes are matched on local names, so any namespace prefixes work.
 //!
@@ -10,6 +10,9 @@
 //! 3. by file name in each `--resources DIR` given (e.g. `target/fmu/fmi2`).
 //!
 //! `file:` URIs are taken as paths.
+//!
+//! Messages name files as the user gave them: a member of an archive is `X.ssp/member`, never
+//! the temporary folder the archive is unpacked into.
 
 use crate::error::{Error, Result};
 use crate::fmu::{Fmu, ValueKind};
@@ -48,6 +51,8 @@ pub struct Connector {
     /// From the `ssc:Real` / `ssc:Integer` / `ssc:Boolean` / `ssc:String` /
     /// `ssc:Enumeration` child (Enumeration is taken as Integer).
     pub kind_of_value: Option<ValueKind>,
+    /// The type element's local name as written (`Real`, `Integer`, `Binary`, …).
+    pub type_name: Option<String>,
     pub unit: Option<String>,
 }
 
@@ -136,6 +141,8 @@ pub struct SystemDescription {
     pub base_dir: PathBuf,
     /// Resolved `.ssv` files (source as written, resolved path), for the packer.
     pub parameter_sources: Vec<(String, PathBuf)>,
+    /// The `.ssp` the description was read from, as given (None: a bare `.ssd`, quick mode).
+    pub archive: Option<String>,
     /// FMUs already loaded (quick mode), one per component.
     pub loaded: Option<Vec<Arc<Fmu>>>,
     _unpacked: Option<Arc<tempfile::TempDir>>,
@@ -151,18 +158,20 @@ fn parse_num(file: &str, element: &str, attr: &str, s: &str) -> Result<f64> {
     })
 }
 
-fn value_kind_child(el: &Element) -> (Option<ValueKind>, Option<String>) {
+/// The type element of a Connector: (the master's value kind, the element's local name, unit).
+fn type_child(el: &Element) -> (Option<ValueKind>, Option<String>, Option<String>) {
     for c in &el.children {
         let k = match c.name.as_str() {
-            "Real" => ValueKind::Real,
-            "Integer" | "Enumeration" => ValueKind::Integer,
-            "Boolean" => ValueKind::Boolean,
-            "String" => ValueKind::String,
+            "Real" => Some(ValueKind::Real),
+            "Integer" | "Enumeration" => Some(ValueKind::Integer),
+            "Boolean" => Some(ValueKind::Boolean),
+            "String" => Some(ValueKind::String),
+            "Binary" => None,
             _ => continue,
         };
-        return (Some(k), c.attr("unit").map(str::to_string));
+        return (k, Some(c.name.clone()), c.attr("unit").map(str::to_string));
     }
-    (None, None)
+    (None, None, None)
 }
 
 fn parse_connectors(file: &str, owner: &str, el: Option<&Element>) -> Result<Vec<Connector>> {
@@ -177,11 +186,12 @@ fn parse_connectors(file: &str, owner: &str, el: Option<&Element>) -> Result<Vec
             )
         })?;
         let kind = ConnectorKind::parse(c.attr("kind").unwrap_or("input"));
-        let (kv, unit) = value_kind_child(c);
+        let (kv, type_name, unit) = type_child(c);
         out.push(Connector {
             name: name.to_string(),
             kind,
             kind_of_value: kv,
+            type_name,
             unit,
         });
     }
@@ -301,6 +311,34 @@ fn parse_parameter_set(file: &str, root: &Element) -> Result<Vec<SsvParameter>> 
     Ok(out)
 }
 
+/// Where an SSD's text comes from and how its sources are found.
+struct Origin<'a> {
+    /// The SSD as messages name it.
+    file: &'a str,
+    /// Folder the sources are resolved against.
+    base: &'a Path,
+    /// How messages name `base`: an archive's path (its members live in a temporary folder that
+    /// no message shows); `None`: `base` itself.
+    shown_base: Option<&'a str>,
+    resources: &'a [PathBuf],
+    resolve_components: bool,
+    resolve_parameters: bool,
+}
+
+impl Origin<'_> {
+    /// A resolved file as messages name it: inside an archive `X.ssp/resources/a.ssv`.
+    fn show(&self, p: &Path) -> String {
+        match (self.shown_base, p.strip_prefix(self.base)) {
+            (Some(b), Ok(rel)) => format!("{b}/{}", rel.display()),
+            _ => p.display().to_string(),
+        }
+    }
+
+    fn err(&self, element: impl Into<String>, problem: impl Into<String>) -> Error {
+        Error::new(self.file, element, problem)
+    }
+}
+
 impl SystemDescription {
     /// Loads an `.ssp` archive or a bare `.ssd` file. `resources` are extra folders in which
     /// sources are looked up by file name.
@@ -310,40 +348,40 @@ impl SystemDescription {
         let is_ssp = path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
-        if is_ssp {
-            let f = std::fs::File::open(path)
-                .map_err(|e| Error::new(&shown, "", format!("cannot open: {e}")))?;
-            let mut z = zip::ZipArchive::new(f)
-                .map_err(|e| Error::new(&shown, "", format!("not a zip archive: {e}")))?;
-            let dir = tempfile::Builder::new()
-                .prefix("cosim-ssp-")
-                .tempdir()
-                .map_err(|e| Error::new(&shown, "", format!("cannot create a temp dir: {e}")))?;
-            z.extract(dir.path())
-                .map_err(|e| Error::new(&shown, "", format!("cannot unzip: {e}")))?;
-            let ssd = dir.path().join("SystemStructure.ssd");
-            let file = format!("{shown}/SystemStructure.ssd");
-            let text = std::fs::read_to_string(&ssd).map_err(|_| {
-                Error::new(&shown, "SystemStructure.ssd", "missing from the archive")
-            })?;
-            let base = dir.path().to_path_buf();
-            let mut d = Self::parse(&file, &text, &base, resources, true)?;
-            d._unpacked = Some(Arc::new(dir));
-            Ok(d)
-        } else {
+        if !is_ssp {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| Error::new(&shown, "", format!("cannot read: {e}")))?;
-            let base = path
-                .parent()
-                .map(Path::to_path_buf)
-                .unwrap_or_else(|| PathBuf::from("."));
-            let base = if base.as_os_str().is_empty() {
-                PathBuf::from(".")
-            } else {
-                base
+            let base = match path.parent() {
+                Some(b) if !b.as_os_str().is_empty() => b.to_path_buf(),
+                _ => PathBuf::from("."),
             };
-            Self::parse(&shown, &text, &base, resources, true)
+            return Self::parse(&shown, &text, &base, resources, true);
         }
+        let f = std::fs::File::open(path)
+            .map_err(|e| Error::new(&shown, "", format!("cannot open: {e}")))?;
+        let mut z = zip::ZipArchive::new(f)
+            .map_err(|e| Error::new(&shown, "", format!("not a zip archive: {e}")))?;
+        let dir = tempfile::Builder::new()
+            .prefix("cosim-ssp-")
+            .tempdir()
+            .map_err(|e| Error::new(&shown, "", format!("cannot create a temp dir: {e}")))?;
+        z.extract(dir.path())
+            .map_err(|e| Error::new(&shown, "", format!("cannot unzip: {e}")))?;
+        let file = format!("{shown}/SystemStructure.ssd");
+        let text = std::fs::read_to_string(dir.path().join("SystemStructure.ssd"))
+            .map_err(|_| Error::new(&shown, "SystemStructure.ssd", "missing from the archive"))?;
+        let origin = Origin {
+            file: &file,
+            base: dir.path(),
+            shown_base: Some(&shown),
+            resources,
+            resolve_components: true,
+            resolve_parameters: true,
+        };
+        let mut d = Self::parse_in(&origin, &text)?;
+        d.archive = Some(shown.clone());
+        d._unpacked = Some(Arc::new(dir));
+        Ok(d)
     }
 
     /// Parses SSD text. With `resolve`, component and parameter sources must exist (looked up
@@ -355,205 +393,90 @@ impl SystemDescription {
         resources: &[PathBuf],
         resolve: bool,
     ) -> Result<SystemDescription> {
-        Self::parse_opts(file, text, base, resources, resolve, resolve)
+        Self::parse_in(
+            &Origin {
+                file,
+                base,
+                shown_base: None,
+                resources,
+                resolve_components: resolve,
+                resolve_parameters: resolve,
+            },
+            text,
+        )
     }
 
-    fn parse_opts(
-        file: &str,
-        text: &str,
-        base: &Path,
-        resources: &[PathBuf],
-        resolve_components: bool,
-        resolve: bool,
-    ) -> Result<SystemDescription> {
-        let root = xml::parse(text).map_err(|m| Error::new(file, "", m))?;
-        if root.name != "SystemStructureDescription" {
-            return Err(Error::new(
+    /// Parses SSD text with its parameter sets, the components' sources left unresolved (for
+    /// the packer, which takes the FMUs from elsewhere).
+    pub(crate) fn parse_for_packing(file: &str, text: &str, base: &Path) -> Result<Self> {
+        Self::parse_in(
+            &Origin {
                 file,
+                base,
+                shown_base: None,
+                resources: &[],
+                resolve_components: false,
+                resolve_parameters: true,
+            },
+            text,
+        )
+    }
+
+    /// The stages: root and system, default experiment, components, connections, then the
+    /// parameter bindings (the system's, then each component's).
+    fn parse_in(o: &Origin, text: &str) -> Result<SystemDescription> {
+        let root = xml::parse(text).map_err(|m| o.err("", m))?;
+        if root.name != "SystemStructureDescription" {
+            return Err(o.err(
                 root.name.clone(),
                 "root element is not ssd:SystemStructureDescription",
             ));
         }
         let sys = root
             .child("System")
-            .ok_or_else(|| Error::new(file, "SystemStructureDescription", "has no ssd:System"))?;
-        let sys_name = sys.attr("name").unwrap_or("system").to_string();
+            .ok_or_else(|| o.err("SystemStructureDescription", "has no ssd:System"))?;
         let mut d = SystemDescription {
-            file: file.to_string(),
-            name: sys_name.clone(),
+            file: o.file.to_string(),
+            name: sys.attr("name").unwrap_or("system").to_string(),
             components: Vec::new(),
-            connectors: parse_connectors(file, "System", sys.child("Connectors"))?,
-            connections: Vec::new(),
+            connectors: parse_connectors(o.file, "System", sys.child("Connectors"))?,
+            connections: read_connections(o, sys)?,
             parameters: Vec::new(),
             start_time: None,
             stop_time: None,
-            base_dir: base.to_path_buf(),
+            base_dir: o.base.to_path_buf(),
             parameter_sources: Vec::new(),
+            archive: None,
             loaded: None,
             _unpacked: None,
         };
-        if let Some(de) = root.child("DefaultExperiment") {
-            if let Some(s) = de.attr("startTime") {
-                d.start_time = Some(parse_num(file, "DefaultExperiment", "startTime", s)?);
+        (d.start_time, d.stop_time) = read_default_experiment(o, &root)?;
+        let mut bindings = Vec::new();
+        for e in sys.child("Elements").iter().flat_map(|e| &e.children) {
+            let Some(c) = read_component(o, e)? else {
+                continue;
+            };
+            if d.components.iter().any(|x| x.name == c.name) {
+                return Err(o.err(
+                    format!("Component {}", c.name),
+                    "a component of this name exists already",
+                ));
             }
-            if let Some(s) = de.attr("stopTime") {
-                d.stop_time = Some(parse_num(file, "DefaultExperiment", "stopTime", s)?);
+            if let Some(pb) = e.child("ParameterBindings") {
+                bindings.push((c.name.clone(), pb));
             }
+            d.components.push(c);
         }
-        let mut component_bindings = Vec::new();
-        if let Some(els) = sys.child("Elements") {
-            for e in &els.children {
-                match e.name.as_str() {
-                    "Component" => {}
-                    "System" => {
-                        return Err(Error::new(
-                            file,
-                            format!("System {} (line {})", e.attr("name").unwrap_or("?"), e.line),
-                            "nested systems are not supported",
-                        ))
-                    }
-                    "SignalDictionaryReference" => {
-                        return Err(Error::new(
-                            file,
-                            format!("SignalDictionaryReference (line {})", e.line),
-                            "signal dictionaries are not supported",
-                        ))
-                    }
-                    _ => continue,
-                }
-                let name = e.attr("name").ok_or_else(|| {
-                    Error::new(
-                        file,
-                        format!("Component (line {})", e.line),
-                        "attribute name is missing",
-                    )
-                })?;
-                let el = format!("Component {name}");
-                if d.components.iter().any(|c| c.name == name) {
-                    return Err(Error::new(
-                        file,
-                        el,
-                        "a component of this name exists already",
-                    ));
-                }
-                if let Some(t) = e.attr("type") {
-                    if t != "application/x-fmu-sharedlibrary" {
-                        return Err(Error::new(
-                            file,
-                            el,
-                            format!("type '{t}' is not supported (only application/x-fmu-sharedlibrary)"),
-                        ));
-                    }
-                }
-                if e.attr("implementation") == Some("ModelExchange") {
-                    return Err(Error::new(
-                        file,
-                        el,
-                        "implementation ModelExchange is not supported (Co-Simulation only)",
-                    ));
-                }
-                let source = e
-                    .attr("source")
-                    .ok_or_else(|| Error::new(file, &el, "attribute source is missing"))?;
-                let path = if resolve_components {
-                    Some(resolve_source(base, source, resources).ok_or_else(|| {
-                        Error::new(
-                            file,
-                            format!("{el}@source"),
-                            format!(
-                                "'{source}' not found (looked in {}{})",
-                                base.display(),
-                                resources
-                                    .iter()
-                                    .map(|r| format!(", {}", r.display()))
-                                    .collect::<String>()
-                            ),
-                        )
-                    })?)
-                } else {
-                    None
-                };
-                let mut step = None;
-                for anns in e.children_named("Annotations") {
-                    for a in anns.children_named("Annotation") {
-                        if a.attr("type") == Some("cosim") {
-                            if let Some(cs) = a.child("CommunicationStep") {
-                                if let Some(v) = cs.attr("value") {
-                                    step =
-                                        Some(parse_num(file, &el, "CommunicationStep@value", v)?);
-                                }
-                            }
-                        }
-                    }
-                }
-                d.components.push(Component {
-                    name: name.to_string(),
-                    source: source.to_string(),
-                    path,
-                    connectors: parse_connectors(file, &el, e.child("Connectors"))?,
-                    step,
-                    line: e.line,
-                });
-                if let Some(pb) = e.child("ParameterBindings") {
-                    component_bindings.push((name.to_string(), pb.clone()));
-                }
-            }
-        }
-        if let Some(cs) = sys.child("Connections") {
-            for c in cs.children_named("Connection") {
-                let need = |a: &str| {
-                    c.attr(a).map(str::to_string).ok_or_else(|| {
-                        Error::new(
-                            file,
-                            format!("Connection (line {})", c.line),
-                            format!("attribute {a} is missing"),
-                        )
-                    })
-                };
-                if let Some(t) = c.children.iter().find(|t| {
-                    matches!(
-                        t.name.as_str(),
-                        "LinearTransformation"
-                            | "BooleanMappingTransformation"
-                            | "IntegerMappingTransformation"
-                            | "EnumerationMappingTransformation"
-                    )
-                }) {
-                    return Err(Error::new(
-                        file,
-                        format!("Connection (line {})", c.line),
-                        format!("ssc:{} is not supported", t.name),
-                    ));
-                }
-                let conn = Connection {
-                    start_element: c.attr("startElement").map(str::to_string),
-                    start_connector: need("startConnector")?,
-                    end_element: c.attr("endElement").map(str::to_string),
-                    end_connector: need("endConnector")?,
-                    line: c.line,
-                };
-                d.connections.push(conn);
-            }
-        }
-        // Parameter bindings: the system's, then each component's.
         if let Some(pb) = sys.child("ParameterBindings") {
-            d.read_bindings(file, None, pb, base, resources, resolve)?;
+            d.read_bindings(o, None, pb)?;
         }
-        for (comp, pb) in component_bindings {
-            d.read_bindings(file, Some(&comp), &pb, base, resources, resolve)?;
+        for (comp, pb) in bindings {
+            d.read_bindings(o, Some(&comp), pb)?;
         }
         Ok(d)
     }
 
-    fn read_bindings(
-        &mut self,
-        file: &str,
-        component: Option<&str>,
-        pb: &Element,
-        base: &Path,
-        resources: &[PathBuf],
-        resolve: bool,
-    ) -> Result<()> {
+    fn read_bindings(&mut self, o: &Origin, component: Option<&str>, pb: &Element) -> Result<()> {
         for b in pb.children_named("ParameterBinding") {
             let el = format!(
                 "{}ParameterBinding{} (line {})",
@@ -565,54 +488,28 @@ impl SystemDescription {
                     .unwrap_or_default(),
                 b.line
             );
-            let prefix = b.attr("prefix").unwrap_or("");
             if let Some(t) = b.attr("type") {
                 if t != "application/x-ssp-parameter-set" {
-                    return Err(Error::new(
-                        file,
-                        el,
-                        format!("parameter source type '{t}' is not supported"),
-                    ));
+                    return Err(o.err(el, format!("parameter source type '{t}' is not supported")));
                 }
             }
-            let (origin, set) = if let Some(src) = b.attr("source") {
-                if !resolve {
-                    continue;
-                }
-                let p = resolve_source(base, src, resources).ok_or_else(|| {
-                    Error::new(file, &el, format!("parameter source '{src}' not found"))
-                })?;
-                let shown = p.display().to_string();
-                let text = std::fs::read_to_string(&p)
-                    .map_err(|e| Error::new(&shown, "", format!("cannot read: {e}")))?;
-                self.parameter_sources.push((src.to_string(), p.clone()));
-                (shown.clone(), parse_ssv(&shown, &text)?)
-            } else if let Some(pv) = b.child("ParameterValues") {
-                let ps = pv.child("ParameterSet").ok_or_else(|| {
-                    Error::new(file, &el, "ParameterValues holds no ssv:ParameterSet")
-                })?;
-                (file.to_string(), parse_parameter_set(file, ps)?)
-            } else {
-                return Err(Error::new(
-                    file,
-                    el,
-                    "has neither a source nor inline ssd:ParameterValues",
-                ));
+            let Some((origin, set)) = self.read_parameter_set(o, &el, b)? else {
+                continue;
             };
+            let prefix = b.attr("prefix").unwrap_or("");
             for (name, value, unit, line) in set {
                 let full = format!("{prefix}{name}");
-                let (comp, var) =
-                    match component {
-                        Some(c) => (c.to_string(), full),
-                        None => match full.split_once('.') {
-                            Some((c, v)) => (c.to_string(), v.to_string()),
-                            None => return Err(Error::new(
-                                &origin,
-                                format!("Parameter {name} (line {line})"),
-                                "a system-level binding needs names of the form component.variable",
-                            )),
-                        },
-                    };
+                let (comp, var) = match (component, full.split_once('.')) {
+                    (Some(c), _) => (c.to_string(), full),
+                    (None, Some((c, v))) => (c.to_string(), v.to_string()),
+                    (None, None) => {
+                        return Err(Error::new(
+                            &origin,
+                            format!("Parameter {name} (line {line})"),
+                            "a system-level binding needs names of the form component.variable",
+                        ))
+                    }
+                };
                 self.parameters.push(ParameterValue {
                     component: comp,
                     variable: var,
@@ -626,6 +523,174 @@ impl SystemDescription {
         Ok(())
     }
 
+    /// The parameters of one binding and the file they come from (`None`: a source that is
+    /// not resolved in this mode).
+    fn read_parameter_set(
+        &mut self,
+        o: &Origin,
+        el: &str,
+        b: &Element,
+    ) -> Result<Option<(String, Vec<SsvParameter>)>> {
+        if let Some(src) = b.attr("source") {
+            if !o.resolve_parameters {
+                return Ok(None);
+            }
+            let p = resolve_source(o.base, src, o.resources)
+                .ok_or_else(|| o.err(el, format!("parameter source '{src}' not found")))?;
+            let shown = o.show(&p);
+            let text = std::fs::read_to_string(&p)
+                .map_err(|e| Error::new(&shown, "", format!("cannot read: {e}")))?;
+            self.parameter_sources.push((src.to_string(), p));
+            let set = parse_ssv(&shown, &text)?;
+            return Ok(Some((shown, set)));
+        }
+        let pv = b
+            .child("ParameterValues")
+            .ok_or_else(|| o.err(el, "has neither a source nor inline ssd:ParameterValues"))?;
+        let ps = pv
+            .child("ParameterSet")
+            .ok_or_else(|| o.err(el, "ParameterValues holds no ssv:ParameterSet"))?;
+        Ok(Some((o.file.to_string(), parse_parameter_set(o.file, ps)?)))
+    }
+}
+
+fn read_default_experiment(o: &Origin, root: &Element) -> Result<(Option<f64>, Option<f64>)> {
+    let Some(de) = root.child("DefaultExperiment") else {
+        return Ok((None, None));
+    };
+    let num = |a: &str| {
+        de.attr(a)
+            .map(|s| parse_num(o.file, "DefaultExperiment", a, s))
+            .transpose()
+    };
+    Ok((num("startTime")?, num("stopTime")?))
+}
+
+/// One element of `ssd:Elements`: a component, `None` for elements that are skipped, an error
+/// for what the master does not support (nested systems, signal dictionaries, other types).
+fn read_component(o: &Origin, e: &Element) -> Result<Option<Component>> {
+    match e.name.as_str() {
+        "Component" => {}
+        "System" => {
+            return Err(o.err(
+                format!("System {} (line {})", e.attr("name").unwrap_or("?"), e.line),
+                "nested systems are not supported",
+            ))
+        }
+        "SignalDictionaryReference" => {
+            return Err(o.err(
+                format!("SignalDictionaryReference (line {})", e.line),
+                "signal dictionaries are not supported",
+            ))
+        }
+        _ => return Ok(None),
+    }
+    let name = e.attr("name").ok_or_else(|| {
+        o.err(
+            format!("Component (line {})", e.line),
+            "attribute name is missing",
+        )
+    })?;
+    let el = format!("Component {name}");
+    if let Some(t) = e.attr("type") {
+        if t != "application/x-fmu-sharedlibrary" {
+            return Err(o.err(
+                el,
+                format!("type '{t}' is not supported (only application/x-fmu-sharedlibrary)"),
+            ));
+        }
+    }
+    if e.attr("implementation") == Some("ModelExchange") {
+        return Err(o.err(
+            el,
+            "implementation ModelExchange is not supported (Co-Simulation only)",
+        ));
+    }
+    let source = e
+        .attr("source")
+        .ok_or_else(|| o.err(&el, "attribute source is missing"))?;
+    let path = if o.resolve_components {
+        Some(resolve_source(o.base, source, o.resources).ok_or_else(|| {
+            o.err(
+                format!("{el}@source"),
+                format!(
+                    "'{source}' not found (looked in {}{})",
+                    o.shown_base
+                        .map(str::to_string)
+                        .unwrap_or_else(|| o.base.display().to_string()),
+                    o.resources
+                        .iter()
+                        .map(|r| format!(", {}", r.display()))
+                        .collect::<String>()
+                ),
+            )
+        })?)
+    } else {
+        None
+    };
+    Ok(Some(Component {
+        name: name.to_string(),
+        source: source.to_string(),
+        path,
+        connectors: parse_connectors(o.file, &el, e.child("Connectors"))?,
+        step: read_step_annotation(o, &el, e)?,
+        line: e.line,
+    }))
+}
+
+/// A component's own communication step: annotation `type="cosim"` with
+/// `<CommunicationStep value="…"/>`.
+fn read_step_annotation(o: &Origin, el: &str, e: &Element) -> Result<Option<f64>> {
+    let mut step = None;
+    for anns in e.children_named("Annotations") {
+        for a in anns.children_named("Annotation") {
+            if a.attr("type") != Some("cosim") {
+                continue;
+            }
+            if let Some(v) = a.child("CommunicationStep").and_then(|cs| cs.attr("value")) {
+                step = Some(parse_num(o.file, el, "CommunicationStep@value", v)?);
+            }
+        }
+    }
+    Ok(step)
+}
+
+fn read_connections(o: &Origin, sys: &Element) -> Result<Vec<Connection>> {
+    let mut out = Vec::new();
+    for c in sys
+        .child("Connections")
+        .iter()
+        .flat_map(|cs| cs.children_named("Connection"))
+    {
+        let here = || format!("Connection (line {})", c.line);
+        let need = |a: &str| {
+            c.attr(a)
+                .map(str::to_string)
+                .ok_or_else(|| o.err(here(), format!("attribute {a} is missing")))
+        };
+        if let Some(t) = c.children.iter().find(|t| {
+            matches!(
+                t.name.as_str(),
+                "LinearTransformation"
+                    | "BooleanMappingTransformation"
+                    | "IntegerMappingTransformation"
+                    | "EnumerationMappingTransformation"
+            )
+        }) {
+            return Err(o.err(here(), format!("ssc:{} is not supported", t.name)));
+        }
+        out.push(Connection {
+            start_element: c.attr("startElement").map(str::to_string),
+            start_connector: need("startConnector")?,
+            end_element: c.attr("endElement").map(str::to_string),
+            end_connector: need("endConnector")?,
+            line: c.line,
+        });
+    }
+    Ok(out)
+}
+
+impl SystemDescription {
     /// Quick mode: the FMUs connected by matching names (an input takes the output of the same
     /// name of another component). Components are named after the models (`_2`, `_3`, … for
     /// repeats). An input name that two other components output is an error.
@@ -711,12 +776,18 @@ impl SystemDescription {
             stop_time: None,
             base_dir: PathBuf::from("."),
             parameter_sources: Vec::new(),
+            archive: None,
             loaded: Some(fmus),
             _unpacked: None,
         })
     }
 
-    /// The FMUs of the components (loaded now unless the description holds them already).
+    /// The FMUs of the components (loaded now unless the description holds them already),
+    /// with their declared Connectors checked against them ([`crate::connectors::check`]).
+    ///
+    /// Each FMU is named in messages as the system names it: `X.ssp/SystemStructure.ssd
+    /// (Component controller, source resources/LadrcController.fmu)` (never the temporary
+    /// folder an archive is unpacked into); for a bare `.ssd` the file found is added.
     pub fn load_fmus(&self) -> Result<Vec<Arc<Fmu>>> {
         if let Some(l) = &self.loaded {
             return Ok(l.clone());
@@ -730,132 +801,18 @@ impl SystemDescription {
                     "not resolved",
                 )
             })?;
-            // Name the FMU as the system file does (an archive's members live in a temp dir).
-            out.push(Fmu::load(p).map_err(|e| {
-                Error::new(
-                    format!("{} (Component {}, source {})", self.file, c.name, c.source),
-                    e.element,
-                    e.problem,
-                )
-            })?);
+            let found = if self.archive.is_some() {
+                String::new()
+            } else {
+                format!(" = {}", p.display())
+            };
+            let shown = format!(
+                "{} (Component {}, source {}{found})",
+                self.file, c.name, c.source
+            );
+            out.push(Fmu::load_as(p, shown)?);
         }
+        crate::connectors::check(self, &out)?;
         Ok(out)
     }
-}
-
-/// Writes a deterministic `.ssp`: `SystemStructure.ssd` (the `.ssd` verbatim), every component
-/// source taken by file name from `fmu_dir` and stored under its `source` path, every `.ssv`
-/// stored under its `source` path; entries sorted by name, timestamps fixed at 1980-01-01,
-/// permissions 0644, deflate.
-pub fn pack_ssp(ssd: &Path, fmu_dir: &Path, out: &Path) -> Result<()> {
-    let shown = ssd.display().to_string();
-    let text = std::fs::read_to_string(ssd)
-        .map_err(|e| Error::new(&shown, "", format!("cannot read: {e}")))?;
-    let base = ssd.parent().unwrap_or(Path::new("."));
-    let base = if base.as_os_str().is_empty() {
-        Path::new(".")
-    } else {
-        base
-    };
-    let d = SystemDescription::parse_opts(&shown, &text, base, &[], false, true)?;
-    let mut entries: Vec<(String, Vec<u8>)> =
-        vec![("SystemStructure.ssd".into(), text.into_bytes())];
-    let clean = |s: &str| -> String {
-        let s = s.strip_prefix("./").unwrap_or(s);
-        s.to_string()
-    };
-    for c in &d.components {
-        let fname = Path::new(&c.source)
-            .file_name()
-            .map(|f| f.to_os_string())
-            .unwrap_or_default();
-        let p = fmu_dir.join(&fname);
-        let bytes = std::fs::read(&p).map_err(|e| {
-            Error::new(
-                &shown,
-                format!("Component {}@source", c.name),
-                format!(
-                    "cannot read {}: {e} (build the FMUs first: cargo run --release -p fmu-bundle)",
-                    p.display()
-                ),
-            )
-        })?;
-        let name = clean(&c.source);
-        if !entries.iter().any(|(n, _)| *n == name) {
-            entries.push((name, bytes));
-        }
-    }
-    for (src, p) in &d.parameter_sources {
-        let bytes = std::fs::read(p)
-            .map_err(|e| Error::new(p.display().to_string(), "", format!("cannot read: {e}")))?;
-        let name = clean(src);
-        if !entries.iter().any(|(n, _)| *n == name) {
-            entries.push((name, bytes));
-        }
-    }
-    entries.sort_by(|a, b| a.0.cmp(&b.0));
-    if let Some(parent) = out.parent() {
-        std::fs::create_dir_all(parent).map_err(|e| {
-            Error::new(
-                parent.display().to_string(),
-                "",
-                format!("cannot create: {e}"),
-            )
-        })?;
-    }
-    write_zip(out, &entries)
-}
-
-/// Writes a zip with fixed timestamps and the entries in the given order (deflate).
-pub fn write_zip(out: &Path, entries: &[(String, Vec<u8>)]) -> Result<()> {
-    use std::io::Write;
-    let shown = out.display().to_string();
-    let f = std::fs::File::create(out)
-        .map_err(|e| Error::new(&shown, "", format!("cannot create: {e}")))?;
-    let mut z = zip::ZipWriter::new(std::io::BufWriter::new(f));
-    let opts = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .last_modified_time(zip::DateTime::default())
-        .unix_permissions(0o644);
-    for (name, bytes) in entries {
-        z.start_file(name.as_str(), opts)
-            .and_then(|()| z.write_all(bytes).map_err(Into::into))
-            .map_err(|e| Error::new(&shown, name.as_str(), format!("cannot write: {e}")))?;
-    }
-    z.finish()
-        .map_err(|e| Error::new(&shown, "", format!("cannot finish: {e}")))?;
-    Ok(())
-}
-
-/// Packs every `*.ssd` of `examples` (sorted by name) for both FMI versions:
-/// `out_root/fmi2/<example>.ssp` with the FMUs of `fmu_root/fmi2/`, and the same for `fmi3`.
-/// Returns the archives written. A missing FMU is an error naming the example and the FMU.
-pub fn pack_examples(examples: &Path, fmu_root: &Path, out_root: &Path) -> Result<Vec<PathBuf>> {
-    let shown = examples.display().to_string();
-    let mut ssds: Vec<PathBuf> = std::fs::read_dir(examples)
-        .map_err(|e| Error::new(&shown, "", format!("cannot read the folder: {e}")))?
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|e| e == "ssd"))
-        .collect();
-    ssds.sort();
-    if ssds.is_empty() {
-        return Err(Error::new(&shown, "", "no .ssd files"));
-    }
-    let mut written = Vec::new();
-    for v in [
-        model_description::FmiVersion::Fmi2,
-        model_description::FmiVersion::Fmi3,
-    ] {
-        let fmus = fmu_root.join(v.dir_name());
-        for ssd in &ssds {
-            let stem = ssd.file_stem().unwrap_or_default();
-            let out = out_root
-                .join(v.dir_name())
-                .join(format!("{}.ssp", stem.to_string_lossy()));
-            pack_ssp(ssd, &fmus, &out)?;
-            written.push(out);
-        }
-    }
-    Ok(written)
 }

@@ -1,5 +1,7 @@
 //! A minimal element tree over quick-xml, keyed by local names (namespace prefixes stripped), so
-//! that SSP files written with any prefixes read the same.
+//! that SSP files written with any prefixes read the same. Each element keeps its byte span in
+//! the text and its namespace declarations, so that a writer can replace one element and leave
+//! the rest of the document (comments, layout) as it was.
 
 use quick_xml::events::{BytesStart, Event};
 
@@ -12,6 +14,16 @@ pub struct Element {
     pub children: Vec<Element>,
     /// 1-based line of the start tag.
     pub line: usize,
+    /// The name as written (with its prefix).
+    pub qname: String,
+    /// `xmlns` declarations on this element: (prefix, URI), prefix "" for the default namespace.
+    pub ns: Vec<(String, String)>,
+    /// Byte offset of the start tag's `<`.
+    pub start: usize,
+    /// Byte offset just after the start tag's `>` (for an empty element `<a/>`: after `/>`).
+    pub open_end: usize,
+    /// Byte offset just after the element's end tag (for an empty element: `open_end`).
+    pub end: usize,
 }
 
 impl Element {
@@ -31,6 +43,21 @@ impl Element {
     pub fn child(&self, name: &str) -> Option<&Element> {
         self.children.iter().find(|c| c.name == name)
     }
+
+    /// Written as `<a/>`.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.open_end == self.end
+    }
+
+    /// The prefix this element declares for namespace `uri` (`Some("")` for the default one).
+    #[must_use]
+    pub fn prefix_of(&self, uri: &str) -> Option<&str> {
+        self.ns
+            .iter()
+            .find(|(_, u)| u == uri)
+            .map(|(p, _)| p.as_str())
+    }
 }
 
 fn local(s: &str) -> String {
@@ -40,24 +67,34 @@ fn local(s: &str) -> String {
     }
 }
 
-fn start(e: &BytesStart, line: usize) -> Result<Element, String> {
+fn start(e: &BytesStart, line: usize, at: usize) -> Result<Element, String> {
     let mut attrs = Vec::new();
+    let mut ns = Vec::new();
     for a in e.attributes() {
         let a = a.map_err(|err| format!("malformed attribute: {err}"))?;
-        let key = local(a.key.as_ref());
-        if a.key.as_ref().starts_with("xmlns") {
-            continue;
-        }
+        let raw: &str = a.key.as_ref();
         let v = a
             .normalized_value(quick_xml::XmlVersion::Implicit1_0)
             .map_err(|err| format!("malformed attribute value: {err}"))?;
-        attrs.push((key, v.into_owned()));
+        if raw == "xmlns" {
+            ns.push((String::new(), v.into_owned()));
+        } else if let Some(p) = raw.strip_prefix("xmlns:") {
+            ns.push((p.to_string(), v.into_owned()));
+        } else {
+            attrs.push((local(a.key.as_ref()), v.into_owned()));
+        }
     }
+    let qname = e.name().as_ref().to_string();
     Ok(Element {
         name: local(e.name().as_ref()),
         attrs,
         children: Vec::new(),
         line,
+        qname,
+        ns,
+        start: at,
+        open_end: at,
+        end: at,
     })
 }
 
@@ -87,13 +124,16 @@ pub fn parse(text: &str) -> Result<Element, String> {
         })?;
         match ev {
             Event::Start(e) => {
-                let el = start(&e, line_of(text, pos))
+                let mut el = start(&e, line_of(text, pos), pos)
                     .map_err(|m| format!("line {}: {m}", line_of(text, pos)))?;
+                el.open_end = reader.buffer_position() as usize;
                 stack.push(el);
             }
             Event::Empty(e) => {
-                let el = start(&e, line_of(text, pos))
+                let mut el = start(&e, line_of(text, pos), pos)
                     .map_err(|m| format!("line {}: {m}", line_of(text, pos)))?;
+                el.open_end = reader.buffer_position() as usize;
+                el.end = el.open_end;
                 match stack.last_mut() {
                     Some(p) => p.children.push(el),
                     None => {
@@ -105,7 +145,8 @@ pub fn parse(text: &str) -> Result<Element, String> {
                 }
             }
             Event::End(_) => {
-                let el = stack.pop().ok_or("unbalanced end tag")?;
+                let mut el = stack.pop().ok_or("unbalanced end tag")?;
+                el.end = reader.buffer_position() as usize;
                 match stack.last_mut() {
                     Some(p) => p.children.push(el),
                     None => {

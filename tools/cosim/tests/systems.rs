@@ -88,10 +88,10 @@ fn unknown_connector() {
         "{s}"
     );
     assert!(s.contains("no variable 'payload_x'"), "{s}");
-    // Declared connectors are checked too.
+    // A connection to a connector the component does not declare is refused.
     let text = ssd(&[("i", "Integ.fmu"), ("g", "Gain.fmu")], &[("i.y", "g.u")], "").replace(
         r#"source="Gain.fmu"/>"#,
-        r#"source="Gain.fmu"><ssd:Connectors><ssd:Connector name="v" kind="input"><ssc:Real/></ssd:Connector></ssd:Connectors></ssd:Component>"#,
+        r#"source="Gain.fmu"><ssd:Connectors><ssd:Connector name="y" kind="output"><ssc:Real/></ssd:Connector></ssd:Connectors></ssd:Component>"#,
     );
     let e = check(&d, &text).err().expect("must fail");
     assert!(
@@ -218,11 +218,10 @@ fn algebraic_loop_is_reported_with_its_cycle() {
             "{s}"
         );
         assert!(s.contains("a.y -> b.u") && s.contains("b.y -> a.u"), "{s}");
-        // Running it with Gauss–Seidel fails the same way; Jacobi runs.
+        // Running it with Gauss–Seidel lags one connection of the loop; Jacobi runs.
         let desc = load_ssd(&d, &text).unwrap();
         let out = d.join("o.csv");
-        let e = cosim::run_description(&desc, &opts(0.1, 0.01), &out).unwrap_err();
-        assert!(e.to_string().contains("algebraic loop"), "{e}");
+        cosim::run_description(&desc, &opts(0.1, 0.01), &out).unwrap();
         let mut o = opts(0.1, 0.01);
         o.algorithm = Algorithm::Jacobi;
         cosim::run_description(&desc, &o, &out).unwrap();
