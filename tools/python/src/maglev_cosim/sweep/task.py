@@ -51,7 +51,9 @@ def _message(stderr: str, tool: str) -> str:
 def run_task(task: Dict) -> Dict:
     """Runs one task: `cosim` = the master's command line without `--output`, `metrics` = the
     maglev-metrics arguments after the CSV, `timeout` (s), `keep` = paths to copy the CSV to.
-    Returns {"status", "error", "metrics", "wall_s", "sim_s"}."""
+    Returns {"status", "error", "metrics", "wall_s", "sim_s"} (and, for a run that got through,
+    "cosim_s" and "metrics_s": the two processes' wall times); wall_s is the whole task,
+    sim_s the master's own time for the run as it reports it (stepping and writing)."""
     t0 = time.perf_counter()
     for exe in (task["cosim"][0], task["metrics_exe"]):
         if not os.access(exe, os.X_OK):
@@ -76,6 +78,7 @@ def _run_in(scratch: Path, task: Dict, t0: float) -> Dict:
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=scratch)
     except subprocess.TimeoutExpired:
         return _failed(f"cosim: timed out after {timeout} s", t0)
+    t1 = time.perf_counter()
     m = _SUMMARY.search(p.stderr)
     sim_s = float(m.group(1)) if m else None
     if p.returncode != 0:
@@ -95,5 +98,6 @@ def _run_in(scratch: Path, task: Dict, t0: float) -> Dict:
     for dest in task.get("keep", ()):
         Path(dest).parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(csv, dest)
-    return {"status": "ok", "error": "", "metrics": metrics,
-            "wall_s": time.perf_counter() - t0, "sim_s": sim_s}
+    t2 = time.perf_counter()
+    return {"status": "ok", "error": "", "metrics": metrics, "wall_s": t2 - t0, "sim_s": sim_s,
+            "cosim_s": t1 - t0, "metrics_s": t2 - t1}

@@ -1,0 +1,93 @@
+"""Sweep throughput benchmark: one spec run serially (the baseline, no Dask) and on LocalClusters
+of the given worker counts, each into a fresh folder, with the per-run cost split into process
+start, simulation, metrics and Dask overhead. Prints figures and ratios; asserts nothing.
+
+    .venv/bin/python -m maglev_cosim.sweep.bench examples/sweeps/fig8_bandwidths.toml --workers 1 2
+
+Per run (means over the runs):
+* task — the whole task on the worker (`wall_s`): cosim process + maglev-metrics process;
+* cosim — the master's process (start, SSP unpack, FMU load, initialisation, run, CSV);
+* sim — the master's own time for the run as it reports it (stepping and writing the CSV);
+* start — cosim's fixed cost, measured apart: the same system run for one step (median of 5);
+* metrics — the maglev-metrics process (start, CSV read, metrics);
+* dask — workers × wall / runs − task: what a worker slot spends per run beyond the task
+  (scheduling, transfer, and on a shared machine, waiting for a core).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Dict, List
+
+from . import engine, spec as specmod
+
+
+def _start_cost(tools: engine.Tools, s: specmod.Spec, rounds: int = 5) -> float:
+    times = []
+    with tempfile.TemporaryDirectory(prefix="maglev-bench-") as d:
+        for _ in range(rounds):
+            t0 = time.perf_counter()
+            subprocess.run([str(tools.cosim), "run", str(s.system_path), "--step", repr(s.step),
+                            "--stop-time", repr(s.step), "--quiet", "--output",
+                            str(Path(d) / "one.csv")], capture_output=True, check=True)
+            times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def _means(out: Path) -> Dict[str, float]:
+    recs = [json.loads(line) for line in (out / "runs.jsonl").read_text().splitlines() if line]
+    ok = [r for r in recs if r.get("status") == "ok"]
+    keys = ("wall_s", "cosim_s", "sim_s", "metrics_s")
+    return {k: statistics.fmean(r[k] for r in ok) for k in keys} | {"ok": len(ok)}
+
+
+def bench(spec_path: Path, workers: List[int]) -> List[str]:
+    s = specmod.load(spec_path)
+    tools = engine.find_tools()
+    start = _start_cost(tools, s)
+    lines = [f"spec:    {spec_path} ({len(s.expand())} runs, {s.stop_time} s at h = {s.step} s, "
+             f"{round(s.stop_time / s.step)} steps each)",
+             f"cosim start (one-step run of {s.system_path.name}, median of 5): {start * 1e3:.0f} ms",
+             "",
+             f"{'engine':<24}{'runs/s':>8}{'×serial':>9}{'start s':>9}{'task ms':>9}"
+             f"{'cosim ms':>10}{'sim ms':>8}{'metric ms':>10}{'dask ms':>9}"]
+    base = None
+    with tempfile.TemporaryDirectory(prefix="maglev-bench-") as d:
+        for n in [0] + list(workers):
+            out = Path(d) / f"w{n}"
+            summ = engine.run_sweep(spec_path, out, workers=n or None, serial=n == 0,
+                                    progress=False, plots=False)
+            m = _means(out)
+            rate = summ.executed / summ.compute_s
+            base = base or rate
+            slots = max(n, 1)
+            dask_ms = (slots * summ.compute_s / summ.executed - m["wall_s"]) * 1e3
+            label = "serial (no Dask)" if n == 0 else f"LocalCluster, {n} worker{'s' if n > 1 else ''}"
+            lines.append(f"{label:<24}{rate:>8.2f}{rate / base:>9.2f}{summ.startup_s:>9.2f}"
+                         f"{m['wall_s'] * 1e3:>9.0f}{m['cosim_s'] * 1e3:>10.0f}"
+                         f"{m['sim_s'] * 1e3:>8.0f}{m['metrics_s'] * 1e3:>10.0f}"
+                         f"{dask_ms:>9.0f}" + ("" if m["ok"] == summ.executed
+                                                else f"  ({summ.executed - m['ok']} failed)"))
+    return lines
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m maglev_cosim.sweep.bench",
+                                 description="sweep throughput: serial vs LocalClusters")
+    ap.add_argument("spec")
+    ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
+    ns = ap.parse_args(argv)
+    for line in bench(Path(ns.spec), ns.workers):
+        print(line, flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
