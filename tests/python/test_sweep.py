@@ -134,6 +134,14 @@ def test_serial_smoke_metrics_are_the_physics_and_the_record(serial):
         forces = np.column_stack([rec[f"controller.leg_force_{i}"] for i in range(1, 7)])
         assert float(r["force"]) == np.abs(forces).max()
     assert (out / "heatmap_iss.png").stat().st_size > 10_000
+    try:
+        import pyarrow.parquet as pq
+    except ImportError:
+        pq = None
+    if pq is not None:  # the Parquet table holds the same numbers
+        t = pq.read_table(out / "results.parquet").to_pydict()
+        assert t["run"] == list(range(8)) and t["status"] == ["ok"] * 8
+        assert [repr(v) for v in t["iss"]] == [r["iss"] for r in rows]
     # the journal keeps exact numbers
     first = json.loads((out / "runs.jsonl").read_text().splitlines()[0])
     assert first["status"] == "ok" and isinstance(first["metrics"]["x_amplitude"], float)

@@ -198,6 +198,9 @@ def main(argv: Optional[List[str]] = None) -> int:
             from .sweep import run_sweep
             if ns.workers is not None and ns.workers < 1:
                 raise CosimError("", "--workers", "must be at least 1")
+            if ns.scheduler and (ns.workers or ns.serial):
+                raise CosimError("", "--scheduler", "give --scheduler, --workers or --serial, "
+                                 "not several (the scheduler's workers run the sweep)")
             s = run_sweep(ns.spec, ns.out, scheduler=ns.scheduler, workers=ns.workers,
                           serial=ns.serial, keep_results=ns.keep_results,
                           retry_failed=ns.retry_failed, progress=not ns.no_progress,
