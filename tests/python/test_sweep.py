@@ -147,6 +147,27 @@ def test_serial_smoke_metrics_are_the_physics_and_the_record(serial):
     assert first["status"] == "ok" and isinstance(first["metrics"]["x_amplitude"], float)
 
 
+def test_the_amplitude_metric_gives_the_papers_case(tmp_path):
+    # Maglev + LADRC (omega_o = 1000, omega_c = 100) under the paper's base sine 1e-4 m at
+    # 60.6 rad/s: the project measures 5.50e-8 m (the paper: 0.6e-7 m), 89.7 dB below the
+    # elastic platform.
+    p = write_spec(tmp_path / "paper.toml", """
+[system]
+name = "paper_ladrc"
+stop_time = 8.0
+step = 1e-4
+[[metrics]]
+name = "x_amp"
+kind = "amplitude"
+signal = "plant.payload_x"
+omega = 60.6
+window = [6.0, 8.0]
+""")
+    engine.run_sweep(p, tmp_path / "out", serial=True, progress=False, plots=False)
+    (row,) = read_csv(tmp_path / "out" / "results.csv")
+    assert float(row["x_amp"]) == pytest.approx(5.50e-8, rel=2e-3)
+
+
 def test_local_cluster_of_two_workers_is_bit_identical_to_serial(serial, tmp_path):
     out, _ = serial
     s = engine.run_sweep(SMOKE, tmp_path, workers=2, progress=False, plots=False)

@@ -177,7 +177,7 @@ class Summary:
     def text(self) -> str:
         rate = (f", {self.executed / self.compute_s:.2f} runs/s"
                 if self.compute_s > 0 and self.executed else "")
-        return (f"sweep: {self.runs} runs ({self.skipped} already done, {self.executed} run now, "
+        return (f"sweep: {self.runs} run{'s' if self.runs != 1 else ''} ({self.skipped} already done, {self.executed} run now, "
                 f"{self.failed} failed) in {self.compute_s:.2f} s on {self.where}{rate}; "
                 f"start-up {self.startup_s:.2f} s; results in {self.results}")
 
