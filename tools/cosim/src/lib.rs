@@ -9,16 +9,19 @@
 //! - [`graph`]: the evaluation order from connections and direct feedthrough.
 //! - [`master`]: the fixed-step Gauss–Seidel / Jacobi master (semantics documented there).
 //! - [`input`]: CSV time series for unconnected inputs.
+//! - [`output`]: results as CSV or Parquet, written in blocks of rows.
 //! - [`info`]: `cosim info` / `cosim check`.
 
 pub mod connectors;
 pub mod error;
+mod exchange;
 mod ffi;
 pub mod fmu;
 pub mod graph;
 pub mod info;
 pub mod input;
 pub mod master;
+pub mod output;
 pub mod pack;
 pub mod ssp;
 mod xml;

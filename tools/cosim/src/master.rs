@@ -45,8 +45,10 @@
 
 use crate::error::{Error, Result};
 use crate::fmu::{Fmu, Instance, LogLevel, StepOutcome, ValueKind};
+use crate::exchange::{ExchangePlan, Ports, Recorded, SetBatch, Values};
 use crate::graph::{PortGraph, Step};
 use crate::input::InputTable;
+use crate::output::{self, CsvWriter, ResultSink, RowBlock, Schema, BLOCK_ROWS};
 use crate::ssp::{Literal, ParameterValue, SystemDescription};
 use model_description::{Causality, Initial, ScalarVariable, Variability};
 use std::collections::HashMap;
@@ -504,110 +506,6 @@ impl System {
 
 // ---------------------------------------------------------------- run-time structures
 
-struct GetAction {
-    comp: usize,
-    r_vrs: Vec<u32>,
-    r0: usize,
-    i_vrs: Vec<u32>,
-    i0: usize,
-    b_vrs: Vec<u32>,
-    b0: usize,
-}
-
-#[derive(Default)]
-struct SetBatch {
-    r_vrs: Vec<u32>,
-    r_src: Vec<usize>,
-    r_buf: Vec<f64>,
-    i_vrs: Vec<u32>,
-    i_src: Vec<usize>,
-    i_buf: Vec<i32>,
-    b_vrs: Vec<u32>,
-    b_src: Vec<usize>,
-    b_buf: Vec<bool>,
-}
-
-impl SetBatch {
-    fn push(&mut self, kind: ValueKind, vr: u32, src: usize) {
-        match kind {
-            ValueKind::Real => {
-                self.r_vrs.push(vr);
-                self.r_src.push(src);
-                self.r_buf.push(0.0);
-            }
-            ValueKind::Integer => {
-                self.i_vrs.push(vr);
-                self.i_src.push(src);
-                self.i_buf.push(0);
-            }
-            ValueKind::Boolean => {
-                self.b_vrs.push(vr);
-                self.b_src.push(src);
-                self.b_buf.push(false);
-            }
-            ValueKind::String => {}
-        }
-    }
-    fn len(&self) -> usize {
-        self.r_vrs.len() + self.i_vrs.len() + self.b_vrs.len()
-    }
-}
-
-enum Action {
-    Get(GetAction),
-    Set(usize, SetBatch),
-}
-
-#[derive(Clone, Default)]
-struct Values {
-    r: Vec<f64>,
-    i: Vec<i32>,
-    b: Vec<bool>,
-}
-
-fn exchange(
-    insts: &mut [Instance],
-    actions: &mut [Action],
-    v: &mut Values,
-    at: &[bool],
-) -> Result<()> {
-    for a in actions.iter_mut() {
-        match a {
-            Action::Get(g) => {
-                if !at[g.comp] {
-                    continue;
-                }
-                let inst = &mut insts[g.comp];
-                let nr = g.r_vrs.len();
-                inst.get_real(&g.r_vrs, &mut v.r[g.r0..g.r0 + nr])?;
-                let ni = g.i_vrs.len();
-                inst.get_integer(&g.i_vrs, &mut v.i[g.i0..g.i0 + ni])?;
-                let nb = g.b_vrs.len();
-                inst.get_boolean(&g.b_vrs, &mut v.b[g.b0..g.b0 + nb])?;
-            }
-            Action::Set(comp, s) => {
-                if !at[*comp] {
-                    continue;
-                }
-                for (d, &k) in s.r_buf.iter_mut().zip(&s.r_src) {
-                    *d = v.r[k];
-                }
-                for (d, &k) in s.i_buf.iter_mut().zip(&s.i_src) {
-                    *d = v.i[k];
-                }
-                for (d, &k) in s.b_buf.iter_mut().zip(&s.b_src) {
-                    *d = v.b[k];
-                }
-                let inst = &mut insts[*comp];
-                inst.set_real(&s.r_vrs, &s.r_buf)?;
-                inst.set_integer(&s.i_vrs, &s.i_buf)?;
-                inst.set_boolean(&s.b_vrs, &s.b_buf)?;
-            }
-        }
-    }
-    Ok(())
-}
-
 /// CSV inputs of one component: value references, table columns and buffers.
 struct CsvSet {
     comp: usize,
@@ -639,42 +537,7 @@ impl CsvInputs {
             for (d, &k) in b.b_buf.iter_mut().zip(&b.b_src) {
                 *d = self.table.value(k, t, c, false) != 0.0;
             }
-            let inst = &mut insts[s.comp];
-            inst.set_real(&b.r_vrs, &b.r_buf)?;
-            inst.set_integer(&b.i_vrs, &b.i_buf)?;
-            inst.set_boolean(&b.b_vrs, &b.b_buf)?;
-        }
-        Ok(())
-    }
-}
-
-/// Recorded variables of one component.
-struct RecGroup {
-    comp: usize,
-    r_vrs: Vec<u32>,
-    r_cols: Vec<usize>,
-    r_buf: Vec<f64>,
-    i_vrs: Vec<u32>,
-    i_cols: Vec<usize>,
-    i_buf: Vec<i32>,
-    b_vrs: Vec<u32>,
-    b_cols: Vec<usize>,
-    b_buf: Vec<bool>,
-}
-
-impl RecGroup {
-    fn read(&mut self, inst: &mut Instance, row: &mut [f64]) -> Result<()> {
-        inst.get_real(&self.r_vrs, &mut self.r_buf)?;
-        for (&c, &v) in self.r_cols.iter().zip(&self.r_buf) {
-            row[c] = v;
-        }
-        inst.get_integer(&self.i_vrs, &mut self.i_buf)?;
-        for (&c, &v) in self.i_cols.iter().zip(&self.i_buf) {
-            row[c] = f64::from(v);
-        }
-        inst.get_boolean(&self.b_vrs, &mut self.b_buf)?;
-        for (&c, &v) in self.b_cols.iter().zip(&self.b_buf) {
-            row[c] = if v { 1.0 } else { 0.0 };
+            b.write(&mut insts[s.comp])?;
         }
         Ok(())
     }
@@ -706,16 +569,16 @@ pub struct Simulation {
     insts: Vec<Instance>,
     mult: Vec<u64>,
     next: Vec<u64>,
+    /// Per component: whether it takes part at the current point, and whether its recorded
+    /// variables are read there.
     at: Vec<bool>,
+    full: Vec<bool>,
     all: Vec<bool>,
-    actions: Vec<Action>,
-    values: Values,
+    plan: ExchangePlan,
     csv: Option<CsvInputs>,
-    rec: Vec<RecGroup>,
     /// Column names after `time`.
     pub columns: Vec<String>,
-    col_int: Vec<bool>,
-    row: Vec<f64>,
+    block: RowBlock,
     t0: f64,
     h: f64,
     n_steps: u64,
@@ -740,11 +603,23 @@ fn multiple_of(x: f64, h: f64) -> Option<u64> {
     }
 }
 
-impl Simulation {
-    /// Instantiates, sets parameters, initializes. See the module documentation.
-    pub fn new(sys: &System, opts: &Options) -> Result<Simulation> {
-        let file = sys.file.clone();
-        let n = sys.names.len();
+fn output_error(e: std::io::Error) -> Error {
+    Error::new("", "output", format!("cannot write: {e}"))
+}
+
+// ---------------------------------------------------------------- set-up, stage by stage
+
+/// Stage 1: the time grid t_n = t0 + n·h, n = 0 … n_steps, rows every `out_every` points.
+struct Timing {
+    t0: f64,
+    t_stop: f64,
+    h: f64,
+    n_steps: u64,
+    out_every: u64,
+}
+
+impl Timing {
+    fn of(sys: &System, opts: &Options) -> Result<Timing> {
         let h = opts.step;
         if !(h > 0.0 && h.is_finite()) {
             return Err(Error::new(
@@ -756,7 +631,7 @@ impl Simulation {
         let t0 = opts.start_time.or(sys.start_time).unwrap_or(0.0);
         let t_stop = opts.stop_time.or(sys.stop_time).ok_or_else(|| {
             Error::new(
-                &file,
+                &sys.file,
                 "DefaultExperiment",
                 "no stop time: give --stop-time or ssd:DefaultExperiment@stopTime",
             )
@@ -781,436 +656,399 @@ impl Simulation {
                 )
             })?,
         };
-        // Components' own steps.
-        let mut mult = vec![1u64; n];
-        for (c, s) in sys.step_of.iter().enumerate() {
-            if let Some(s) = s {
-                mult[c] = multiple_of(*s, h).ok_or_else(|| {
-                    Error::new(
-                        &file,
-                        format!("Component {} CommunicationStep", sys.names[c]),
-                        format!("{s} is not a multiple of the base step {h}"),
-                    )
-                })?;
-            }
-        }
-        for (name, s) in &opts.component_steps {
-            let c = sys.names.iter().position(|x| x == name).ok_or_else(|| {
-                Error::new(
-                    "",
-                    "--component-step",
-                    format!("unknown component '{name}'"),
-                )
-            })?;
+        Ok(Timing {
+            t0,
+            t_stop,
+            h,
+            n_steps,
+            out_every,
+        })
+    }
+}
+
+/// Stage 2: each component's own step as a multiple of h (SSD annotation, then
+/// `--component-step`).
+fn own_steps(sys: &System, opts: &Options, h: f64) -> Result<Vec<u64>> {
+    let mut mult = vec![1u64; sys.names.len()];
+    for (c, s) in sys.step_of.iter().enumerate() {
+        if let Some(s) = s {
             mult[c] = multiple_of(*s, h).ok_or_else(|| {
                 Error::new(
-                    "",
-                    "--component-step",
-                    format!("{s} for {name} is not a multiple of the base step {h}"),
+                    &sys.file,
+                    format!("Component {} CommunicationStep", sys.names[c]),
+                    format!("{s} is not a multiple of the base step {h}"),
                 )
             })?;
         }
-        let ec = match opts.error_control {
-            None => None,
-            Some(tol) => {
-                if tol.is_nan() || tol <= 0.0 {
-                    return Err(Error::new("", "--error-control", "must be positive"));
-                }
-                if mult.iter().any(|&m| m != 1) {
-                    return Err(Error::new(
-                        "",
-                        "--error-control",
-                        "cannot be combined with components at their own steps",
-                    ));
-                }
-                let cannot: Vec<String> = sys
-                    .fmus
-                    .iter()
-                    .zip(&sys.names)
-                    .filter(|(f, _)| !f.can_get_and_set_state())
-                    .map(|(f, nm)| format!("{nm} ({})", f.file))
+    }
+    for (name, s) in &opts.component_steps {
+        let c = sys.names.iter().position(|x| x == name).ok_or_else(|| {
+            Error::new(
+                "",
+                "--component-step",
+                format!("unknown component '{name}'"),
+            )
+        })?;
+        mult[c] = multiple_of(*s, h).ok_or_else(|| {
+            Error::new(
+                "",
+                "--component-step",
+                format!("{s} for {name} is not a multiple of the base step {h}"),
+            )
+        })?;
+    }
+    Ok(mult)
+}
+
+impl ErrorControl {
+    /// Stage 3: error control, when asked for: every FMU can save its state, one base step.
+    fn plan(sys: &System, opts: &Options, mult: &[u64]) -> Result<Option<ErrorControl>> {
+        let Some(tol) = opts.error_control else {
+            return Ok(None);
+        };
+        if tol.is_nan() || tol <= 0.0 {
+            return Err(Error::new("", "--error-control", "must be positive"));
+        }
+        if mult.iter().any(|&m| m != 1) {
+            return Err(Error::new(
+                "",
+                "--error-control",
+                "cannot be combined with components at their own steps",
+            ));
+        }
+        let cannot: Vec<String> = sys
+            .fmus
+            .iter()
+            .zip(&sys.names)
+            .filter(|(f, _)| !f.can_get_and_set_state())
+            .map(|(f, nm)| format!("{nm} ({})", f.file))
+            .collect();
+        if !cannot.is_empty() {
+            return Err(Error::new(
+                "",
+                "--error-control",
+                format!(
+                    "needs FMUs that can get and set their state (canGetAndSetFMUstate); these cannot: {}",
+                    cannot.join(", ")
+                ),
+            ));
+        }
+        let groups = (0..sys.names.len())
+            .map(|c| {
+                let vrs: Vec<u32> = sys.fmus[c]
+                    .outputs()
+                    .filter(|v| kind_of(&sys.fmus[c], v) == Some(ValueKind::Real))
+                    .map(|v| v.value_reference)
                     .collect();
-                if !cannot.is_empty() {
-                    return Err(Error::new(
-                        "",
-                        "--error-control",
-                        format!(
-                            "needs FMUs that can get and set their state (canGetAndSetFMUstate); these cannot: {}",
-                            cannot.join(", ")
-                        ),
-                    ));
-                }
-                let groups = (0..n)
-                    .map(|c| {
-                        let vrs: Vec<u32> = sys.fmus[c]
-                            .outputs()
-                            .filter(|v| kind_of(&sys.fmus[c], v) == Some(ValueKind::Real))
-                            .map(|v| v.value_reference)
-                            .collect();
-                        let k = vrs.len();
-                        (c, vrs, vec![0.0; k], vec![0.0; k])
-                    })
-                    .collect();
-                Some(ErrorControl {
-                    tol,
-                    groups,
-                    backup: Values::default(),
-                })
-            }
-        };
-
-        // Schedule and slots.
-        let steps = match opts.algorithm {
-            Algorithm::GaussSeidel => sys.gauss_seidel()?,
-            Algorithm::Jacobi => sys.graph.jacobi(),
-        };
-        let mut values = Values::default();
-        let mut slot: Vec<Vec<usize>> = sys.out_ports.iter().map(|v| vec![0; v.len()]).collect();
-        let mut actions = Vec::new();
-        let src_of = {
-            let mut s: Vec<Vec<Option<(usize, usize)>>> =
-                sys.in_ports.iter().map(|v| vec![None; v.len()]).collect();
-            for &((a, o), (b, i)) in &sys.graph.edges {
-                s[b][i] = Some((a, o));
-            }
-            s
-        };
-        let mut max_batch = 0;
-        for st in &steps {
-            match st {
-                Step::Get { comp, outputs } => {
-                    let c = *comp;
-                    let mut g = GetAction {
-                        comp: c,
-                        r_vrs: vec![],
-                        r0: values.r.len(),
-                        i_vrs: vec![],
-                        i0: values.i.len(),
-                        b_vrs: vec![],
-                        b0: values.b.len(),
-                    };
-                    for &o in outputs {
-                        let (vr, k) = sys.out_ports[c][o];
-                        match k {
-                            ValueKind::Real => {
-                                slot[c][o] = values.r.len();
-                                values.r.push(0.0);
-                                g.r_vrs.push(vr);
-                            }
-                            ValueKind::Integer => {
-                                slot[c][o] = values.i.len();
-                                values.i.push(0);
-                                g.i_vrs.push(vr);
-                            }
-                            ValueKind::Boolean => {
-                                slot[c][o] = values.b.len();
-                                values.b.push(false);
-                                g.b_vrs.push(vr);
-                            }
-                            ValueKind::String => {}
-                        }
-                    }
-                    max_batch = max_batch.max(g.b_vrs.len());
-                    actions.push(Action::Get(g));
-                }
-                Step::Set { comp, inputs } => {
-                    let c = *comp;
-                    let mut b = SetBatch::default();
-                    for &i in inputs {
-                        let (vr, k) = sys.in_ports[c][i];
-                        let (a, o) = src_of[c][i].expect("a scheduled input has a source");
-                        b.push(k, vr, slot[a][o]);
-                    }
-                    max_batch = max_batch.max(b.b_vrs.len());
-                    actions.push(Action::Set(c, b));
-                }
-            }
-        }
-
-        // Instances and parameters.
-        let mut insts = Vec::with_capacity(n);
-        for c in 0..n {
-            let mut inst = Instance::new(&sys.fmus[c], &sys.names[c], opts.log)?;
-            inst.reserve_scratch(max_batch.max(64));
-            insts.push(inst);
-        }
-        let mut settings = sys.settings.clone();
-        for (name, value) in &opts.params {
-            let el = format!("--param {name}={value}");
-            let (c, v) = sys.lookup(name).map_err(|m| Error::new("", &el, m))?;
-            settable(v).map_err(|m| Error::new("", &el, format!("{name} {m}")))?;
-            let kind = kind_of(&sys.fmus[c], v).ok_or_else(|| {
-                Error::new("", &el, format!("type {:?} is not supported", v.var_type))
-            })?;
-            let lit = parse_value(kind, value).map_err(|m| Error::new("", &el, m))?;
-            settings.push(Setting {
-                comp: c,
-                vr: v.value_reference,
-                kind,
-                value: lit,
-                origin: el,
-            });
-        }
-        for s in &settings {
-            let inst = &mut insts[s.comp];
-            let r = match (&s.value, s.kind) {
-                (Literal::Real(x), _) => inst.set_real(&[s.vr], &[*x]),
-                (Literal::Integer(i), _) => inst.set_integer(&[s.vr], &[*i as i32]),
-                (Literal::Boolean(b), _) => inst.set_boolean(&[s.vr], &[*b]),
-                (Literal::String(x), _) => inst.set_string(s.vr, x),
-            };
-            r.map_err(|e| Error::new(&s.origin, e.element, e.problem))?;
-        }
-
-        // CSV inputs.
-        let csv = match &opts.input {
-            None => None,
-            Some(p) => {
-                let table = InputTable::load(p)?;
-                let mut sets: Vec<CsvSet> = Vec::new();
-                for (col, name) in table.columns.iter().enumerate() {
-                    let el = format!("column {name}");
-                    let dests: Vec<(usize, u32, ValueKind)> = if let Some((_, d)) =
-                        sys.system_inputs.iter().find(|(s, _)| s == name)
-                    {
-                        d.clone()
-                    } else {
-                        let (c, v) = sys
-                            .lookup(name)
-                            .map_err(|m| Error::new(&table.file, &el, m))?;
-                        if v.causality != Causality::Input {
-                            return Err(Error::new(
-                                &table.file,
-                                &el,
-                                format!("{name} is not an input (causality {:?})", v.causality),
-                            ));
-                        }
-                        if let Some(conn) = sys.connected.get(&(c, v.value_reference)) {
-                            return Err(Error::new(
-                                    &table.file,
-                                    &el,
-                                    format!("input {name} is connected ({conn}): it cannot also come from the CSV"),
-                                ));
-                        }
-                        let k = kind_of(&sys.fmus[c], v)
-                            .filter(|k| *k != ValueKind::String)
-                            .ok_or_else(|| {
-                                Error::new(
-                                    &table.file,
-                                    &el,
-                                    format!("type {:?} is not supported", v.var_type),
-                                )
-                            })?;
-                        vec![(c, v.value_reference, k)]
-                    };
-                    for (c, vr, k) in dests {
-                        let set = match sets.iter().position(|s| s.comp == c) {
-                            Some(i) => &mut sets[i],
-                            None => {
-                                sets.push(CsvSet {
-                                    comp: c,
-                                    batch: SetBatch::default(),
-                                });
-                                sets.last_mut().expect("just pushed")
-                            }
-                        };
-                        set.batch.push(k, vr, col);
-                    }
-                }
-                for s in &sets {
-                    insts[s.comp].reserve_scratch(s.batch.len());
-                }
-                Some(CsvInputs {
-                    table,
-                    sets,
-                    cursor: 0,
-                    interpolate: !opts.input_hold,
-                })
-            }
-        };
-
-        // Recording.
-        let mut columns = Vec::new();
-        let mut col_int = Vec::new();
-        let mut rec: Vec<RecGroup> = (0..n)
-            .map(|c| RecGroup {
-                comp: c,
-                r_vrs: vec![],
-                r_cols: vec![],
-                r_buf: vec![],
-                i_vrs: vec![],
-                i_cols: vec![],
-                i_buf: vec![],
-                b_vrs: vec![],
-                b_cols: vec![],
-                b_buf: vec![],
+                let k = vrs.len();
+                (c, vrs, vec![0.0; k], vec![0.0; k])
             })
             .collect();
-        let mut add = |c: usize, v: &ScalarVariable, k: ValueKind, name: String| {
-            let col = columns.len();
-            columns.push(name);
-            col_int.push(k != ValueKind::Real);
-            let g = &mut rec[c];
-            match k {
-                ValueKind::Real => {
-                    g.r_vrs.push(v.value_reference);
-                    g.r_cols.push(col);
-                    g.r_buf.push(0.0);
-                }
-                ValueKind::Integer => {
-                    g.i_vrs.push(v.value_reference);
-                    g.i_cols.push(col);
-                    g.i_buf.push(0);
-                }
-                ValueKind::Boolean => {
-                    g.b_vrs.push(v.value_reference);
-                    g.b_cols.push(col);
-                    g.b_buf.push(false);
-                }
-                ValueKind::String => {}
-            }
-        };
-        if opts.record.is_empty() {
-            for c in 0..n {
-                for v in sys.fmus[c].outputs() {
-                    if let Some(k) = kind_of(&sys.fmus[c], v).filter(|k| *k != ValueKind::String) {
-                        add(c, v, k, format!("{}.{}", sys.names[c], v.name));
-                    }
-                }
-            }
-        } else {
-            for name in &opts.record {
-                let el = format!("--record {name}");
-                let (c, v) = sys.lookup(name).map_err(|m| Error::new("", &el, m))?;
-                let k = kind_of(&sys.fmus[c], v)
-                    .filter(|k| *k != ValueKind::String)
-                    .ok_or_else(|| {
-                        Error::new("", &el, format!("type {:?} cannot be recorded", v.var_type))
-                    })?;
-                add(c, v, k, name.clone());
-            }
-        }
-        for g in &rec {
-            insts[g.comp].reserve_scratch(g.b_vrs.len());
-        }
-        rec.retain(|g| !(g.r_vrs.is_empty() && g.i_vrs.is_empty() && g.b_vrs.is_empty()));
-        let row = vec![0.0; columns.len()];
+        Ok(Some(ErrorControl {
+            tol,
+            groups,
+            backup: Values::default(),
+        }))
+    }
+}
 
-        let mut ec = ec;
+/// Stage 4: the variables to record, in column order: `--record`, or every non-String output
+/// of every component.
+fn recorded_variables(sys: &System, opts: &Options) -> Result<Vec<Recorded>> {
+    let mut rec = Vec::new();
+    if opts.record.is_empty() {
+        for (c, fmu) in sys.fmus.iter().enumerate() {
+            for v in fmu.outputs() {
+                if let Some(kind) = kind_of(fmu, v).filter(|k| *k != ValueKind::String) {
+                    rec.push(Recorded {
+                        comp: c,
+                        vr: v.value_reference,
+                        kind,
+                        name: format!("{}.{}", sys.names[c], v.name),
+                        is_output: true,
+                    });
+                }
+            }
+        }
+        return Ok(rec);
+    }
+    for name in &opts.record {
+        let el = format!("--record {name}");
+        let (c, v) = sys.lookup(name).map_err(|m| Error::new("", &el, m))?;
+        let kind = kind_of(&sys.fmus[c], v)
+            .filter(|k| *k != ValueKind::String)
+            .ok_or_else(|| {
+                Error::new("", &el, format!("type {:?} cannot be recorded", v.var_type))
+            })?;
+        rec.push(Recorded {
+            comp: c,
+            vr: v.value_reference,
+            kind,
+            name: name.clone(),
+            is_output: v.causality == Causality::Output,
+        });
+    }
+    Ok(rec)
+}
+
+/// Stage 5: the exchange plan of the chosen algorithm, with the recording laid onto it.
+fn exchange_plan(sys: &System, opts: &Options) -> Result<ExchangePlan> {
+    let steps = match opts.algorithm {
+        Algorithm::GaussSeidel => sys.gauss_seidel_lagging(),
+        Algorithm::Jacobi => sys.graph.jacobi(),
+    };
+    let rec = recorded_variables(sys, opts)?;
+    let ports = Ports {
+        fmus: &sys.fmus,
+        outputs: &sys.out_ports,
+        inputs: &sys.in_ports,
+        edges: &sys.graph.edges,
+    };
+    Ok(ExchangePlan::build(&ports, &steps, &rec))
+}
+
+/// Stage 6: the parameter settings: the system's (SSV bindings), then `--param`.
+fn settings(sys: &System, opts: &Options) -> Result<Vec<Setting>> {
+    let mut settings = sys.settings.clone();
+    for (name, value) in &opts.params {
+        let el = format!("--param {name}={value}");
+        let (c, v) = sys.lookup(name).map_err(|m| Error::new("", &el, m))?;
+        settable(v).map_err(|m| Error::new("", &el, format!("{name} {m}")))?;
+        let kind = kind_of(&sys.fmus[c], v).ok_or_else(|| {
+            Error::new("", &el, format!("type {:?} is not supported", v.var_type))
+        })?;
+        let lit = parse_value(kind, value).map_err(|m| Error::new("", &el, m))?;
+        settings.push(Setting {
+            comp: c,
+            vr: v.value_reference,
+            kind,
+            value: lit,
+            origin: el,
+        });
+    }
+    Ok(settings)
+}
+
+/// Stage 7: instances, their parameter values set.
+fn instantiate(
+    sys: &System,
+    opts: &Options,
+    settings: &[Setting],
+    scratch: usize,
+) -> Result<Vec<Instance>> {
+    let mut insts = Vec::with_capacity(sys.names.len());
+    for (fmu, name) in sys.fmus.iter().zip(&sys.names) {
+        let mut inst = Instance::new(fmu, name, opts.log)?;
+        inst.reserve_scratch(scratch.max(64));
+        insts.push(inst);
+    }
+    for s in settings {
+        let inst = &mut insts[s.comp];
+        let r = match (&s.value, s.kind) {
+            (Literal::Real(x), _) => inst.set_real(&[s.vr], &[*x]),
+            (Literal::Integer(i), _) => inst.set_integer(&[s.vr], &[*i as i32]),
+            (Literal::Boolean(b), _) => inst.set_boolean(&[s.vr], &[*b]),
+            (Literal::String(x), _) => inst.set_string(s.vr, x),
+        };
+        r.map_err(|e| Error::new(&s.origin, e.element, e.problem))?;
+    }
+    Ok(insts)
+}
+
+impl CsvInputs {
+    /// Stage 8: the CSV input table, each column resolved to the inputs it feeds.
+    fn plan(sys: &System, opts: &Options, insts: &mut [Instance]) -> Result<Option<CsvInputs>> {
+        let Some(p) = &opts.input else {
+            return Ok(None);
+        };
+        let table = InputTable::load(p)?;
+        let mut sets: Vec<CsvSet> = Vec::new();
+        for (col, name) in table.columns.iter().enumerate() {
+            for (c, vr, k) in Self::destinations(sys, &table.file, name)? {
+                let i = match sets.iter().position(|s| s.comp == c) {
+                    Some(i) => i,
+                    None => {
+                        sets.push(CsvSet {
+                            comp: c,
+                            batch: SetBatch::default(),
+                        });
+                        sets.len() - 1
+                    }
+                };
+                sets[i].batch.push(k, vr, col);
+            }
+        }
+        for s in &sets {
+            insts[s.comp].reserve_scratch(s.batch.len());
+        }
+        Ok(Some(CsvInputs {
+            table,
+            sets,
+            cursor: 0,
+            interpolate: !opts.input_hold,
+        }))
+    }
+
+    /// The inputs a column feeds: those of a system input connector, or one unconnected
+    /// component input `comp.var`.
+    fn destinations(sys: &System, file: &str, name: &str) -> Result<Destinations> {
+        if let Some((_, d)) = sys.system_inputs.iter().find(|(s, _)| s == name) {
+            return Ok(d.clone());
+        }
+        let el = format!("column {name}");
+        let (c, v) = sys.lookup(name).map_err(|m| Error::new(file, &el, m))?;
+        if v.causality != Causality::Input {
+            return Err(Error::new(
+                file,
+                &el,
+                format!("{name} is not an input (causality {:?})", v.causality),
+            ));
+        }
+        if let Some(conn) = sys.connected.get(&(c, v.value_reference)) {
+            return Err(Error::new(
+                file,
+                &el,
+                format!("input {name} is connected ({conn}): it cannot also come from the CSV"),
+            ));
+        }
+        let k = kind_of(&sys.fmus[c], v)
+            .filter(|k| *k != ValueKind::String)
+            .ok_or_else(|| {
+                Error::new(file, &el, format!("type {:?} is not supported", v.var_type))
+            })?;
+        Ok(vec![(c, v.value_reference, k)])
+    }
+}
+
+impl Simulation {
+    /// Instantiates, sets parameters, initializes. See the module documentation.
+    pub fn new(sys: &System, opts: &Options) -> Result<Simulation> {
+        let n = sys.names.len();
+        let time = Timing::of(sys, opts)?;
+        let mult = own_steps(sys, opts, time.h)?;
+        let mut ec = ErrorControl::plan(sys, opts, &mult)?;
+        let plan = exchange_plan(sys, opts)?;
+        let settings = settings(sys, opts)?;
+        let mut insts = instantiate(sys, opts, &settings, plan.max_bool_batch)?;
+        let csv = CsvInputs::plan(sys, opts, &mut insts)?;
         if let Some(e) = &mut ec {
-            e.backup = values.clone();
+            e.backup = plan.values.clone();
         }
         let mut sim = Simulation {
-            file,
+            file: sys.file.clone(),
             names: sys.names.clone(),
             insts,
             mult,
             next: vec![0; n],
             at: vec![true; n],
+            full: vec![true; n],
             all: vec![true; n],
-            actions,
-            values,
+            columns: plan.schema.columns.iter().map(|c| c.name.clone()).collect(),
+            block: RowBlock::new(&plan.schema, BLOCK_ROWS),
+            plan,
             csv,
-            rec,
-            columns,
-            col_int,
-            row,
-            t0,
-            h,
-            n_steps,
-            out_every,
+            t0: time.t0,
+            h: time.h,
+            n_steps: time.n_steps,
+            out_every: time.out_every,
             ec,
             progress: opts.progress,
             n_done: 0,
         };
-        // Initialization.
-        for inst in &mut sim.insts {
-            inst.enter_initialization_mode(None, t0, Some(t_stop))?;
-        }
-        sim.exchange_at(t0, true)?;
-        for inst in &mut sim.insts {
-            inst.exit_initialization_mode()?;
-        }
+        sim.initialize(time.t_stop)?;
         Ok(sim)
     }
 
-    #[inline]
-    fn exchange_at(&mut self, t: f64, all: bool) -> Result<()> {
-        let at = if all { &self.all } else { &self.at };
-        if let Some(csv) = &mut self.csv {
-            csv.apply(&mut self.insts, at, t)?;
+    /// Enter initialization mode, one exchange at t0, exit.
+    fn initialize(&mut self, t_stop: f64) -> Result<()> {
+        for inst in &mut self.insts {
+            inst.enter_initialization_mode(None, self.t0, Some(t_stop))?;
         }
-        exchange(&mut self.insts, &mut self.actions, &mut self.values, at)
-    }
-
-    fn read_records(&mut self, n: u64, all: bool) -> Result<()> {
-        let out_point = n % self.out_every == 0 || n == self.n_steps;
-        for g in &mut self.rec {
-            let c = g.comp;
-            let at = all || self.at[c];
-            if at && (out_point || self.mult[c] > 1) {
-                g.read(&mut self.insts[c], &mut self.row)?;
-            }
+        self.exchange_at(self.t0, true)?;
+        for inst in &mut self.insts {
+            inst.exit_initialization_mode()?;
         }
         Ok(())
     }
 
-    fn write_header(&self, w: &mut dyn Write) -> Result<()> {
-        let e = |e: std::io::Error| Error::new("", "output", format!("cannot write: {e}"));
-        write!(w, "time").map_err(e)?;
-        for c in &self.columns {
-            write!(w, ",{c}").map_err(e)?;
-        }
-        writeln!(w).map_err(e)
-    }
-
+    /// The exchange at time t: CSV inputs, then the plan; `all`: every component takes part
+    /// and reads its recorded variables, else as `at` and `full` say.
     #[inline]
-    fn write_row(&self, t: f64, w: &mut dyn Write) -> Result<()> {
-        let e = |e: std::io::Error| Error::new("", "output", format!("cannot write: {e}"));
-        write!(w, "{t:.16e}").map_err(e)?;
-        for (v, is_int) in self.row.iter().zip(&self.col_int) {
-            if *is_int {
-                write!(w, ",{}", *v as i64).map_err(e)?;
-            } else {
-                write!(w, ",{v:.16e}").map_err(e)?;
-            }
+    fn exchange_at(&mut self, t: f64, all: bool) -> Result<()> {
+        let (at, full) = if all {
+            (&self.all, &self.all)
+        } else {
+            (&self.at, &self.full)
+        };
+        if let Some(csv) = &mut self.csv {
+            csv.apply(&mut self.insts, at, t)?;
         }
-        writeln!(w).map_err(e)
+        self.plan.exchange(&mut self.insts, at, full)
     }
 
-    /// Runs to the stop time writing the CSV to `w`, then terminates the instances.
-    pub fn run(&mut self, w: &mut dyn Write) -> Result<Summary> {
+    /// Appends the row at time t; a full block goes to the sink.
+    #[inline]
+    fn emit_row(&mut self, t: f64, sink: &mut dyn ResultSink, sum: &mut Summary) -> Result<()> {
+        self.plan.gather_row(t, &mut self.block);
+        sum.rows += 1;
+        if self.block.is_full() {
+            sink.write(&mut self.block).map_err(output_error)?;
+        }
+        Ok(())
+    }
+
+    /// The schema of the rows (column names and kinds after `time`).
+    #[must_use]
+    pub fn schema(&self) -> &Schema {
+        &self.plan.schema
+    }
+
+    /// Runs to the stop time writing CSV results to `w`, then terminates the instances.
+    pub fn run<W: Write>(&mut self, w: W) -> Result<Summary> {
+        self.run_into(&mut CsvWriter::new(w))
+    }
+
+    /// Runs to the stop time handing the rows to `sink`, then terminates the instances.
+    pub fn run_into(&mut self, sink: &mut dyn ResultSink) -> Result<Summary> {
         let start = Instant::now();
-        self.write_header(w)?;
+        sink.begin(&self.plan.schema).map_err(output_error)?;
         let mut sum = if self.ec.is_some() {
-            self.run_error_control(w)?
+            self.run_error_control(sink)?
         } else {
-            self.run_fixed(w)?
+            self.run_fixed(sink)?
         };
         for inst in &mut self.insts {
             inst.terminate()?;
         }
-        w.flush()
-            .map_err(|e| Error::new("", "output", format!("cannot write: {e}")))?;
+        if self.block.rows() > 0 {
+            sink.write(&mut self.block).map_err(output_error)?;
+        }
+        sink.finish().map_err(output_error)?;
         sum.wall = start.elapsed();
         Ok(sum)
     }
 
-    fn run_fixed(&mut self, w: &mut dyn Write) -> Result<Summary> {
+    /// Marks which components take part at point n and which read their recorded variables.
+    #[inline]
+    fn mark(&mut self, n: u64, out_point: bool) {
+        for c in 0..self.at.len() {
+            self.at[c] = n == self.next[c] || n == self.n_steps;
+            self.full[c] = out_point || self.mult[c] > 1;
+        }
+    }
+
+    fn run_fixed(&mut self, sink: &mut dyn ResultSink) -> Result<Summary> {
         let mut sum = Summary::default();
         let n_steps = self.n_steps;
         let mut bar = Progress::new(self.progress);
         let mut n: u64 = 0;
         loop {
             let t = self.t0 + n as f64 * self.h;
-            for c in 0..self.at.len() {
-                self.at[c] = n == self.next[c] || n == n_steps;
-            }
+            let out_point = n % self.out_every == 0 || n == n_steps;
+            self.mark(n, out_point);
             self.exchange_at(t, false)?;
-            self.read_records(n, false)?;
-            if n % self.out_every == 0 || n == n_steps {
-                self.write_row(t, w)?;
-                sum.rows += 1;
+            if out_point {
+                self.emit_row(t, sink, &mut sum)?;
             }
             if n == n_steps || sum.terminated_at.is_some() {
                 break;
@@ -1233,7 +1071,7 @@ impl Simulation {
             n += 1;
             sum.steps += 1;
             if n & 1023 == 0 {
-                bar.update(n as f64 / n_steps as f64);
+                bar.update(n, n_steps);
             }
             if sum.terminated_at.is_some() {
                 // One more exchange and row at the point reached.
@@ -1243,9 +1081,7 @@ impl Simulation {
                 let t = self.t0 + n as f64 * self.h;
                 self.at.iter_mut().for_each(|a| *a = true);
                 self.exchange_at(t, true)?;
-                self.read_records(n, true)?;
-                self.write_row(t, w)?;
-                sum.rows += 1;
+                self.emit_row(t, sink, &mut sum)?;
                 break;
             }
         }
@@ -1267,9 +1103,10 @@ impl Simulation {
             inst.save_state()?;
         }
         let ec = self.ec.as_mut().expect("error control");
-        ec.backup.r.copy_from_slice(&self.values.r);
-        ec.backup.i.copy_from_slice(&self.values.i);
-        ec.backup.b.copy_from_slice(&self.values.b);
+        let v = &self.plan.values;
+        ec.backup.r.copy_from_slice(&v.r);
+        ec.backup.i.copy_from_slice(&v.i);
+        ec.backup.b.copy_from_slice(&v.b);
         Ok(())
     }
 
@@ -1278,9 +1115,10 @@ impl Simulation {
             inst.restore_state()?;
         }
         let ec = self.ec.as_ref().expect("error control");
-        self.values.r.copy_from_slice(&ec.backup.r);
-        self.values.i.copy_from_slice(&ec.backup.i);
-        self.values.b.copy_from_slice(&ec.backup.b);
+        let v = &mut self.plan.values;
+        v.r.copy_from_slice(&ec.backup.r);
+        v.i.copy_from_slice(&ec.backup.i);
+        v.b.copy_from_slice(&ec.backup.b);
         Ok(())
     }
 
@@ -1293,7 +1131,41 @@ impl Simulation {
         Ok(())
     }
 
-    fn run_error_control(&mut self, w: &mut dyn Write) -> Result<Summary> {
+    /// The largest error estimate of the two tries of a step.
+    fn step_error(&self) -> f64 {
+        let ec = self.ec.as_ref().expect("error control");
+        let mut err: f64 = 0.0;
+        for (_, _, a, b) in &ec.groups {
+            for (x, y) in a.iter().zip(b) {
+                let e = (x - y).abs() / (ec.tol * (1.0 + y.abs()));
+                if e > err || e.is_nan() {
+                    err = if e.is_nan() { f64::INFINITY } else { e };
+                }
+            }
+        }
+        err
+    }
+
+    /// Tries a step of `st` ticks from `tick` as one step and as two halves; returns whether a
+    /// component asked to terminate. Leaves the two half steps done.
+    fn try_step(&mut self, tick: u64, st: u64, hu: f64) -> Result<bool> {
+        let time = |tick: u64| self.t0 + tick as f64 * hu;
+        let (t, t_half, t_end) = (time(tick), time(tick + st / 2), time(tick + st));
+        self.save_all()?;
+        let mut term = self.step_all(t, st as f64 * hu)?;
+        self.exchange_at(t_end, true)?;
+        self.read_err(false)?;
+        self.restore_all()?;
+        let half = st / 2;
+        term |= self.step_all(t, half as f64 * hu)?;
+        self.exchange_at(t_half, true)?;
+        term |= self.step_all(t_half, (st - half) as f64 * hu)?;
+        self.exchange_at(t_end, true)?;
+        self.read_err(true)?;
+        Ok(term)
+    }
+
+    fn run_error_control(&mut self, sink: &mut dyn ResultSink) -> Result<Summary> {
         let mut sum = Summary::default();
         let hu = self.h / f64::from(1u32 << TICK_BITS);
         let total: u64 = self.n_steps << TICK_BITS;
@@ -1302,94 +1174,56 @@ impl Simulation {
         let mut k: u32 = 0;
         let mut tick: u64 = 0;
         let mut warned = false;
-        let tol = self.ec.as_ref().map(|e| e.tol).unwrap_or(1.0);
         let t0 = self.t0;
         let time = move |tick: u64| t0 + tick as f64 * hu;
         self.exchange_at(time(0), true)?;
-        self.read_records(0, true)?;
-        self.write_row(time(0), w)?;
-        sum.rows += 1;
+        self.emit_row(time(0), sink, &mut sum)?;
         while tick < total {
             let st: u64 = 1 << (TICK_BITS - k);
-            let t = time(tick);
-            let big = st as f64 * hu;
-            self.save_all()?;
-            let mut term = self.step_all(t, big)?;
-            self.exchange_at(time(tick + st), true)?;
-            self.read_err(false)?;
-            self.restore_all()?;
-            let half = st / 2;
-            term |= self.step_all(t, half as f64 * hu)?;
-            self.exchange_at(time(tick + half), true)?;
-            term |= self.step_all(time(tick + half), (st - half) as f64 * hu)?;
-            self.exchange_at(time(tick + st), true)?;
-            self.read_err(true)?;
-            let ec = self.ec.as_ref().expect("error control");
-            let mut err: f64 = 0.0;
-            for (_, _, a, b) in &ec.groups {
-                for (x, y) in a.iter().zip(b) {
-                    let e = (x - y).abs() / (tol * (1.0 + y.abs()));
-                    if e > err || e.is_nan() {
-                        err = if e.is_nan() { f64::INFINITY } else { e };
-                    }
-                }
-            }
-            if err <= 1.0 || k == KMAX {
-                if err > 1.0 && !warned {
-                    eprintln!(
-                        "cosim: error control: tolerance not met at t = {t} with the smallest step h/{}; going on",
-                        1u32 << KMAX
-                    );
-                    warned = true;
-                }
-                tick += st;
-                sum.steps += 1;
-                let out_point = tick % out_ticks == 0 || tick == total;
-                if out_point {
-                    self.read_records(0, true)?;
-                    self.write_row(time(tick), w)?;
-                    sum.rows += 1;
-                }
-                if term {
-                    sum.terminated_at = Some(time(tick));
-                    break;
-                }
-                if err < 0.2 && k > 0 && tick % (2 * st) == 0 {
-                    k -= 1;
-                }
-                if tick & 1023 == 0 {
-                    bar.update(tick as f64 / total as f64);
-                }
-            } else {
+            let term = self.try_step(tick, st, hu)?;
+            let err = self.step_error();
+            if err > 1.0 && k < KMAX {
                 sum.rejected += 1;
                 self.restore_all()?;
                 k += 1;
+                continue;
+            }
+            if err > 1.0 && !warned {
+                eprintln!(
+                    "cosim: error control: tolerance not met at t = {} with the smallest step h/{}; going on",
+                    time(tick),
+                    1u32 << KMAX
+                );
+                warned = true;
+            }
+            tick += st;
+            sum.steps += 1;
+            if tick % out_ticks == 0 || tick == total {
+                self.emit_row(time(tick), sink, &mut sum)?;
+            }
+            if term {
+                sum.terminated_at = Some(time(tick));
+                break;
+            }
+            if err < 0.2 && k > 0 && tick % (2 * st) == 0 {
+                k -= 1;
+            }
+            if tick & 1023 == 0 {
+                bar.update(tick, total);
             }
         }
         bar.finish();
         Ok(sum)
     }
 
-    /// Bench: `count` system steps (exchange + doStep of every component at step h),
-    /// continuing from where the simulation is, without recording. Returns the time taken.
-    pub fn bench_system_steps(&mut self, count: u64) -> Result<Duration> {
+    /// Bench floor: `count` rounds of only the FMI calls the exchange makes when nothing is
+    /// recorded (every get and set of the plan, on its prepared value references and buffers,
+    /// without copying between slots) and every component's doStep at step h.
+    pub fn bench_fmi_calls_only(&mut self, count: u64) -> Result<Duration> {
         let start = Instant::now();
         for _ in 0..count {
             let t = self.t0 + self.n_done as f64 * self.h;
-            self.exchange_at(t, true)?;
-            for inst in &mut self.insts {
-                inst.do_step(t, self.h, true)?;
-            }
-            self.n_done += 1;
-        }
-        Ok(start.elapsed())
-    }
-
-    /// Bench baseline: `count` rounds of the components' doStep calls alone.
-    pub fn bench_do_steps_only(&mut self, count: u64) -> Result<Duration> {
-        let start = Instant::now();
-        for _ in 0..count {
-            let t = self.t0 + self.n_done as f64 * self.h;
+            self.plan.fmi_calls_only(&mut self.insts)?;
             for inst in &mut self.insts {
                 inst.do_step(t, self.h, true)?;
             }
@@ -1411,67 +1245,50 @@ impl Simulation {
     }
 }
 
-/// A progress bar on stderr, drawn only when enabled, stderr is a terminal and the run has
-/// lasted over a second.
+/// The progress bar on stderr (`indicatif`): shown only when enabled, stderr is a terminal and
+/// the run has lasted over a second.
 struct Progress {
     on: bool,
     start: Instant,
-    last: Instant,
-    shown: bool,
+    bar: Option<indicatif::ProgressBar>,
 }
 
 impl Progress {
     fn new(enabled: bool) -> Progress {
         use std::io::IsTerminal;
-        let now = Instant::now();
         Progress {
             on: enabled && std::io::stderr().is_terminal(),
-            start: now,
-            last: now,
-            shown: false,
+            start: Instant::now(),
+            bar: None,
         }
     }
 
-    fn update(&mut self, frac: f64) {
+    fn update(&mut self, done: u64, total: u64) {
         if !self.on {
             return;
         }
-        let now = Instant::now();
-        let el = now - self.start;
-        if el < Duration::from_secs(1) || now - self.last < Duration::from_millis(100) {
+        if self.bar.is_none() && self.start.elapsed() < Duration::from_secs(1) {
             return;
         }
-        self.last = now;
-        self.shown = true;
-        let width = 40;
-        let filled = ((frac * width as f64) as usize).min(width);
-        let eta = if frac > 0.0 {
-            el.as_secs_f64() * (1.0 - frac) / frac
-        } else {
-            0.0
-        };
-        eprint!(
-            "\r[{}{}] {:5.1}%  {:.1} s elapsed, ~{:.1} s left ",
-            "#".repeat(filled),
-            " ".repeat(width - filled),
-            frac * 100.0,
-            el.as_secs_f64(),
-            eta
-        );
+        let bar = self.bar.get_or_insert_with(|| {
+            let style = indicatif::ProgressStyle::with_template(
+                "[{bar:40}] {percent:>3}%  {elapsed_precise} elapsed, ~{eta} left",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("#>-");
+            indicatif::ProgressBar::new(total).with_style(style)
+        });
+        bar.set_position(done);
     }
 
     fn finish(&mut self) {
-        if self.shown {
-            eprintln!(
-                "\r[{}] 100.0%  {:.1} s                    ",
-                "#".repeat(40),
-                self.start.elapsed().as_secs_f64()
-            );
+        if let Some(bar) = self.bar.take() {
+            bar.finish();
         }
     }
 }
 
-/// Loads a system (`.ssp` / `.ssd`), checks it, runs it and writes the CSV to `out`.
+/// Loads a system (`.ssp` / `.ssd`), checks it, runs it and writes the results to `out`.
 pub fn run_file(
     system: &std::path::Path,
     resources: &[PathBuf],
@@ -1482,7 +1299,8 @@ pub fn run_file(
     run_description(&desc, opts, out)
 }
 
-/// Runs a loaded description, writing the CSV to `out`.
+/// Runs a loaded description, writing the results to `out`: Parquet for a `.parquet` file,
+/// else CSV.
 pub fn run_description(
     desc: &SystemDescription,
     opts: &Options,
@@ -1492,10 +1310,9 @@ pub fn run_description(
     let sys = System::new(desc, fmus)?;
     let mut sim = Simulation::new(&sys, opts)?;
     let shown = out.display().to_string();
-    let f = std::fs::File::create(out)
+    let mut sink = output::open(out)
         .map_err(|e| Error::new(&shown, "", format!("cannot create: {e}")))?;
-    let mut w = std::io::BufWriter::with_capacity(1 << 16, f);
-    sim.run(&mut w).map_err(|mut e| {
+    sim.run_into(sink.as_mut()).map_err(|mut e| {
         if e.file.is_empty() && e.element == "output" {
             e.file = shown.clone();
         }

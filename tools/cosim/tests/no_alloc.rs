@@ -1,8 +1,11 @@
-//! The stepping loop does not allocate: a counting global allocator around `Simulation::run`
-//! (Gauss–Seidel, Jacobi, components at their own steps, CSV inputs, error control).
+//! The stepping loop does not allocate: a counting global allocator around `Simulation::run_into`
+//! (Gauss–Seidel, Jacobi, components at their own steps, CSV inputs, error control), and the
+//! result writers do not either once they have their first block (CSV, Parquet — which
+//! allocates only when it writes a row group — and the writer thread).
 
 mod common;
 use common::*;
+use cosim::output::{CsvWriter, ParquetWriter, ResultSink, RowBlock, Schema};
 use cosim::{Algorithm, Options, Simulation, SystemDescription};
 use model_description::FmiVersion;
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -32,6 +35,62 @@ unsafe impl GlobalAlloc for Counting {
 
 #[global_allocator]
 static A: Counting = Counting;
+
+/// Runs `f` with counting off.
+fn uncounted<T>(f: impl FnOnce() -> T) -> T {
+    let was = ON.swap(false, Ordering::SeqCst);
+    let r = f();
+    ON.store(was, Ordering::SeqCst);
+    r
+}
+
+/// A writer whose set-up is not counted: `begin`, the first block, and (for Parquet, which
+/// writes its row group and footer there) `finish`.
+struct Gate<S> {
+    inner: S,
+    blocks: usize,
+    count_finish: bool,
+}
+
+impl<S: ResultSink> ResultSink for Gate<S> {
+    fn begin(&mut self, s: &Schema) -> std::io::Result<()> {
+        uncounted(|| self.inner.begin(s))
+    }
+    fn write(&mut self, b: &mut RowBlock) -> std::io::Result<()> {
+        self.blocks += 1;
+        if self.blocks == 1 {
+            uncounted(|| self.inner.write(b))
+        } else {
+            self.inner.write(b)
+        }
+    }
+    fn finish(&mut self) -> std::io::Result<()> {
+        if self.count_finish {
+            self.inner.finish()
+        } else {
+            uncounted(|| self.inner.finish())
+        }
+    }
+}
+
+fn gate<S: ResultSink>(inner: S, count_finish: bool) -> Box<dyn ResultSink> 
+where
+    S: 'static,
+{
+    Box::new(Gate {
+        inner,
+        blocks: 0,
+        count_finish,
+    })
+}
+
+/// The writers under test, made before counting starts.
+fn writers() -> Vec<(&'static str, Box<dyn ResultSink>)> {
+    vec![
+        ("csv", gate(CsvWriter::new(std::io::sink()), true)),
+        ("parquet", gate(ParquetWriter::new(std::io::sink()), false)),
+    ]
+}
 
 #[test]
 fn run_does_not_allocate() {
@@ -67,23 +126,25 @@ fn run_does_not_allocate() {
         ];
         for mut o in cases {
             o.stop_time = Some(1.0);
-            o.step = 0.01;
+            o.step = if o.error_control.is_some() { 0.01 } else { 2e-4 };
             o.params = vec![("i.x0".into(), "1".into()), ("g.k".into(), "-1".into())];
-            let sys = cosim::System::new(&desc, desc.load_fmus().unwrap()).unwrap();
-            let mut sim = Simulation::new(&sys, &o).unwrap();
-            let mut sink = std::io::sink();
-            COUNT.store(0, Ordering::SeqCst);
-            ON.store(true, Ordering::SeqCst);
-            let r = sim.run(&mut sink);
-            ON.store(false, Ordering::SeqCst);
-            let sum = r.unwrap();
-            assert!(sum.steps >= 100);
-            assert_eq!(
-                COUNT.load(Ordering::SeqCst),
-                0,
-                "allocations during run ({:?}, {v:?})",
-                o.algorithm
-            );
+            for (what, mut sink) in writers() {
+                let sys = cosim::System::new(&desc, desc.load_fmus().unwrap()).unwrap();
+                let mut sim = Simulation::new(&sys, &o).unwrap();
+                COUNT.store(0, Ordering::SeqCst);
+                ON.store(true, Ordering::SeqCst);
+                let r = sim.run_into(sink.as_mut());
+                ON.store(false, Ordering::SeqCst);
+                let sum = r.unwrap();
+                assert!(sum.steps >= 100);
+                assert!(o.error_control.is_some() || sum.rows > 3 * 1024 || o.output_interval.is_some());
+                assert_eq!(
+                    COUNT.load(Ordering::SeqCst),
+                    0,
+                    "allocations during run ({:?}, {what}, {v:?})",
+                    o.algorithm
+                );
+            }
         }
     }
     let _ = FmiVersion::Fmi2;

@@ -1,25 +1,33 @@
-//! `cosim-bench`: the master's cost per system step, against the FMUs' doStep calls alone.
+//! `cosim-bench`: what a run costs per communication step, against the FMI-call floor, in one
+//! run.
 //!
 //! ```text
-//! cosim-bench SYSTEM.ssp|SYSTEM.ssd [--resources DIR] --step H [--steps N] [--param c.v=x]...
+//! cosim-bench SYSTEM.ssp|SYSTEM.ssd [--resources DIR] --step H [--steps N] [--rounds R]
+//!             [--record c.v]... [--param c.v=x]...
 //! cosim-bench --fmu A.fmu --fmu B.fmu ... --step H [--steps N]
 //! ```
 //!
-//! After a warm-up it times, in alternation (best of 5 rounds each):
-//! - system steps: the Gauss–Seidel exchange (CSV none, recording off) + every doStep;
-//! - doStep only: the same doStep calls without any exchange (the baseline).
+//! Every figure is a whole run of N steps from the start time on a fresh instantiation (best
+//! of R rounds, the variants in alternation):
+//! - floor: a loop making only the FMI calls of the exchange (each get and set of the plan on
+//!   prepared buffers) and every doStep;
+//! - no output: `cosim` writing rows only at the start and the end;
+//! - the `--record` signals (default: the first three outputs) at every step, CSV and Parquet;
+//! - every output at every step, CSV and Parquet, written on the stepping thread and through a
+//!   writer thread.
 //!
-//! The difference is what the master adds per system step (its buffers and batches plus the
-//! FMUs' own get/set calls); the ratio is system / baseline.
+//! Result files go to a temporary folder and are removed after each run.
 
 use clap::Parser;
+use cosim::output::{self, ResultSink, Threaded};
 use cosim::{Options, Simulation, SystemDescription};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 #[derive(Parser)]
 #[command(
     name = "cosim-bench",
-    about = "µs per system step vs the FMUs' doStep calls alone"
+    about = "µs per communication step: the FMI-call floor, cosim without output, with a few signals and with every output (CSV, Parquet)"
 )]
 struct Args {
     system: Option<PathBuf>,
@@ -29,11 +37,94 @@ struct Args {
     resources: Vec<PathBuf>,
     #[arg(long)]
     step: f64,
-    /// System steps per timed round.
-    #[arg(long, default_value_t = 20000)]
+    /// Communication steps per run.
+    #[arg(long, default_value_t = 100_000)]
     steps: u64,
+    /// Runs of each variant (the best counts).
+    #[arg(long, default_value_t = 5)]
+    rounds: usize,
+    /// A signal of the few-signals runs (repeat; default: the first three outputs).
+    #[arg(long = "record")]
+    record: Vec<String>,
     #[arg(long = "param")]
     params: Vec<String>,
+    /// Folder for the result files (default: the system temp folder).
+    #[arg(long)]
+    tmp: Option<PathBuf>,
+}
+
+/// A variant: what is recorded, where it goes.
+#[derive(Clone, Copy, PartialEq)]
+enum Out {
+    Floor,
+    None,
+    Few(&'static str, bool),
+    All(&'static str, bool),
+}
+
+impl Out {
+    fn label(self) -> String {
+        let th = |t: bool| if t { ", writer thread" } else { "" };
+        match self {
+            Out::Floor => "FMI-call floor (gets, sets, doSteps only)".into(),
+            Out::None => "cosim, no output".into(),
+            Out::Few(e, t) => format!("cosim, few signals every step, {e}{}", th(t)),
+            Out::All(e, t) => format!("cosim, every output every step, {e}{}", th(t)),
+        }
+    }
+}
+
+struct Bench {
+    desc: SystemDescription,
+    base: Options,
+    few: Vec<String>,
+    dir: PathBuf,
+}
+
+impl Bench {
+    /// One run of a variant: seconds per step.
+    fn run(&self, out: Out) -> Result<f64, String> {
+        let e = |e: cosim::Error| e.to_string();
+        let mut o = self.base.clone();
+        match out {
+            Out::Few(..) => o.record = self.few.clone(),
+            Out::None => {
+                o.output_interval = Some(o.stop_time.unwrap_or(0.0) - o.start_time.unwrap_or(0.0))
+            }
+            _ => {}
+        }
+        let sys = cosim::System::new(&self.desc, self.desc.load_fmus().map_err(e)?).map_err(e)?;
+        let mut sim = Simulation::new(&sys, &o).map_err(e)?;
+        let n = sim.n_steps();
+        let wall = match out {
+            Out::Floor => sim.bench_fmi_calls_only(n).map_err(e)?,
+            Out::None => {
+                let start = Instant::now();
+                sim.run_into(&mut output::CsvWriter::new(std::io::sink()))
+                    .map_err(e)?;
+                start.elapsed()
+            }
+            Out::Few(ext, th) | Out::All(ext, th) => {
+                let path = self.dir.join(format!("cosim-bench-{}.{ext}", std::process::id()));
+                let r = run_to_file(&mut sim, &path, th);
+                let _ = std::fs::remove_file(&path);
+                r?
+            }
+        };
+        Ok(wall.as_secs_f64() / n as f64)
+    }
+}
+
+fn run_to_file(sim: &mut Simulation, path: &Path, threaded: bool) -> Result<std::time::Duration, String> {
+    let start = Instant::now();
+    let sink = output::open(path).map_err(|e| e.to_string())?;
+    let mut sink: Box<dyn ResultSink> = if threaded {
+        Box::new(Threaded::new(sink))
+    } else {
+        sink
+    };
+    sim.run_into(sink.as_mut()).map_err(|e| e.to_string())?;
+    Ok(start.elapsed())
 }
 
 fn main() -> Result<(), String> {
@@ -43,51 +134,75 @@ fn main() -> Result<(), String> {
         None => SystemDescription::quick(&a.fmus),
     }
     .map_err(|e| e.to_string())?;
-    let fmus = desc.load_fmus().map_err(|e| e.to_string())?;
-    let sys = cosim::System::new(&desc, fmus).map_err(|e| e.to_string())?;
-    let rounds = 5u64;
-    let total = (a.steps * (2 * rounds + 1)) as f64 * a.step;
-    let mut opts = Options {
-        stop_time: Some(total),
+    let mut base = Options {
+        stop_time: Some(a.steps as f64 * a.step),
         start_time: Some(0.0),
         step: a.step,
-        record: vec![],
+        log: cosim::LogLevel::Quiet,
         ..Options::default()
     };
     for p in &a.params {
         let (k, v) = p.split_once('=').ok_or(format!("bad --param {p}"))?;
-        opts.params.push((k.into(), v.into()));
+        base.params.push((k.into(), v.into()));
     }
-    let mut sim = Simulation::new(&sys, &opts).map_err(|e| e.to_string())?;
-    // Warm-up.
-    sim.bench_system_steps(a.steps / 2)
-        .map_err(|e| e.to_string())?;
-    let mut best_sys = f64::INFINITY;
-    let mut best_do = f64::INFINITY;
-    for _ in 0..rounds {
-        let t = sim.bench_system_steps(a.steps).map_err(|e| e.to_string())?;
-        best_sys = best_sys.min(t.as_secs_f64() / a.steps as f64);
-        let t = sim
-            .bench_do_steps_only(a.steps)
+    let few = if a.record.is_empty() {
+        let sys = cosim::System::new(&desc, desc.load_fmus().map_err(|e| e.to_string())?)
             .map_err(|e| e.to_string())?;
-        best_do = best_do.min(t.as_secs_f64() / a.steps as f64);
+        let sim = Simulation::new(&sys, &base).map_err(|e| e.to_string())?;
+        sim.columns.iter().take(3).cloned().collect()
+    } else {
+        a.record.clone()
+    };
+    let bench = Bench {
+        desc,
+        base,
+        few,
+        dir: a.tmp.clone().unwrap_or_else(std::env::temp_dir),
+    };
+    let variants = [
+        Out::Floor,
+        Out::None,
+        Out::Few("csv", false),
+        Out::Few("parquet", false),
+        Out::All("csv", false),
+        Out::All("parquet", false),
+        Out::All("csv", true),
+        Out::All("parquet", true),
+    ];
+    let mut best = vec![f64::INFINITY; variants.len()];
+    let mut all: Vec<Vec<f64>> = vec![Vec::new(); variants.len()];
+    bench.run(Out::None)?; // warm-up: page cache, lazy symbol binding
+    for _ in 0..a.rounds {
+        for (k, v) in variants.iter().enumerate() {
+            let s = bench.run(*v)?;
+            best[k] = best[k].min(s);
+            all[k].push(s);
+        }
     }
-    let us = |x: f64| x * 1e6;
-    println!(
-        "system:        {} ({} components)",
-        desc.file,
-        sim.names.len()
-    );
-    println!(
-        "step:          {} s, {} steps per round, best of {rounds}",
-        a.step, a.steps
-    );
-    println!("system step:   {:.3} µs", us(best_sys));
-    println!("doStep only:   {:.3} µs", us(best_do));
-    println!(
-        "master adds:   {:.3} µs per system step (ratio {:.3})",
-        us(best_sys - best_do),
-        best_sys / best_do
-    );
+    report(&a, &bench, &variants, &best, &all);
     Ok(())
+}
+
+fn report(a: &Args, b: &Bench, variants: &[Out], best: &[f64], all: &[Vec<f64>]) {
+    let us = |x: f64| x * 1e6;
+    println!("system:  {}", b.desc.file);
+    println!(
+        "run:     {} steps of {} s, best of {} rounds (spread: slowest/best)",
+        a.steps, a.step, a.rounds
+    );
+    println!("few:     {}", b.few.join(", "));
+    let floor = best[0];
+    let none = best[1];
+    println!("{:<58} {:>9} {:>9} {:>9} {:>7}", "variant", "µs/step", "×floor", "×no-out", "spread");
+    for (k, v) in variants.iter().enumerate() {
+        let slow = all[k].iter().cloned().fold(0.0, f64::max);
+        println!(
+            "{:<58} {:>9.3} {:>9.3} {:>9.3} {:>7.2}",
+            v.label(),
+            us(best[k]),
+            best[k] / floor,
+            best[k] / none,
+            slow / best[k]
+        );
+    }
 }

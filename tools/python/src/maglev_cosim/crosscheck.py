@@ -1,7 +1,9 @@
 """`crosscheck`: the Rust master (`target/release/cosim run ...`) and the fmpy runner on the
 same system with the same options, for the FMI 2.0 and the FMI 3.0 archive of an example;
-agreement to ε per ../shared/interface.md. The two FMI versions are also compared with each
-other (both runs of the fmpy runner), since the interface promises the same behaviour."""
+agreement to ε as the interface contract defines it. The two FMI versions are also compared
+with each other (both runs of the fmpy runner), since the interface promises the same
+behaviour, and the Rust master's Parquet results with its CSV (they must hold the same bits;
+checked when pyarrow is installed)."""
 
 from __future__ import annotations
 
@@ -89,6 +91,14 @@ def run_python(system: Path, run_args: Sequence[str], out: Path) -> None:
     runner.run(str(system), opts, str(out), resources=ns.resources or [])
 
 
+def _have_pyarrow() -> bool:
+    try:
+        import pyarrow.parquet  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
 def crosscheck(arg: str, run_args: Sequence[str], eps: float = 1e-12,
                cosim: Optional[Path] = None, keep: Optional[Path] = None,
                root: Optional[Path] = None, cross_version: bool = True,
@@ -116,13 +126,21 @@ def crosscheck(arg: str, run_args: Sequence[str], eps: float = 1e-12,
         for label, sysp in systems:
             stem = f"{sysp.stem}_{label}"
             a, b = work / f"{stem}_rust.csv", work / f"{stem}_fmpy.csv"
+            pq = work / f"{stem}_rust.parquet"
             try:
                 run_rust(exe, sysp, run_args, a)
                 run_python(sysp, run_args, b)
+                if _have_pyarrow():
+                    run_rust(exe, sysp, run_args, pq)
             except Exception as e:  # noqa: BLE001
                 rep.errors.append(f"{sysp}: {e}")
                 continue
             rep.comparisons.append((f"{label} Rust vs fmpy", compare_files(a, b, eps)))
+            if pq.is_file():
+                c = compare_files(a, pq, eps)
+                if not c.bit_identical:
+                    c.problems.append("the Parquet values are not bit-identical to the CSV's")
+                rep.comparisons.append((f"{label} Rust CSV vs Parquet", c))
             py_results.append((label, b))
         if cross_version and len(py_results) == 2:
             (la, pa), (lb, pb) = py_results

@@ -1,4 +1,5 @@
-"""Result CSV -> PNG figures (matplotlib, Agg backend), axes labelled with units.
+"""Result file (CSV or Parquet) -> PNG figures (matplotlib, Agg backend), axes labelled with
+units.
 
 Default layout (the paper's case): one figure each for the payload pose (x y z in m, rx ry rz
 in rad), the payload acceleration, the base motion and the leg forces (N) — each made when the
@@ -20,7 +21,7 @@ matplotlib.use("Agg")
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from .results import Result, read_csv  # noqa: E402
+from .results import Result, read_results  # noqa: E402
 from .units import unit_of_signal  # noqa: E402
 
 #: (file stem, title, [(quantity, variable-name regex)])
@@ -125,8 +126,8 @@ def make_figures(res: Result, units: Optional[Dict[str, str]] = None,
 
 def plot_csv(csv_path, out_dir=None, signals: Optional[Sequence[str]] = None,
              system=None, dpi: int = 120, resources=()) -> List[Tuple[Path, Figure]]:
-    """Writes the PNGs; returns [(path, Figure)]."""
-    res = read_csv(csv_path)
+    """Writes the PNGs of a result file (`.csv`, or `.parquet`); returns [(path, Figure)]."""
+    res = read_results(csv_path)
     units = None
     if system is not None:
         from .units import units_from_system

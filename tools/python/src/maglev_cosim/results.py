@@ -1,10 +1,19 @@
-"""Result CSVs (header `time,comp.var,...`) and their comparison to ε as defined in
-../shared/interface.md ("Comparing results"): two runs agree when, for every recorded signal s,
-max|a − b| ≤ ε · max(max|a|, max|b|, 1e-300)."""
+"""Result files and their comparison.
+
+A result is a `time` column and one column per recorded signal `comp.var`, as CSV (header
+`time,comp.var,...`) or Parquet (the same column names; DOUBLE, INT32 and BOOLEAN columns).
+In CSV, Real values and time are written in the shortest form that reads back to the same
+float ([`format_f64`], the layout of the Rust master's `zmij`); Integer and Boolean values as
+integers (`1`/`0`).
+
+Two runs agree to ε (the project's interface contract, "Comparing results") when, for every
+recorded signal s, max|a − b| ≤ ε · max(max|a|, max|b|, 1e-300)."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import List, Optional
 
 import numpy as np
@@ -28,6 +37,49 @@ class Result:
     @property
     def signals(self) -> List[str]:
         return [c for c in self.columns if c != "time"]
+
+
+def format_f64(x: float) -> str:
+    """The shortest text that reads back to the same float, laid out as the Rust master writes
+    it (zmij): positional for 1e-5 ≤ |x| < 1e16 (`0.001`, `0.000015`, `123.0`, `-0.0`), else
+    scientific with a signed exponent without leading zeros (`1.5e-7`, `1e+16`); `NaN`, `inf`,
+    `-inf`. Python's repr gives the same shortest digits and differs only in that layout."""
+    if x != x:
+        return "NaN"
+    if math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    r = repr(x)
+    i = r.find("e")
+    if i < 0:
+        return r
+    mant, ex = r[:i], int(r[i + 1:])
+    if ex == -5:  # repr goes scientific below 1e-4, zmij below 1e-5
+        sign = "-" if mant.startswith("-") else ""
+        return sign + "0.0000" + mant.lstrip("-").replace(".", "")
+    return f"{mant}e{ex:+d}"
+
+
+def read_results(path) -> Result:
+    """A result file: Parquet for a `.parquet` file, else CSV."""
+    if Path(str(path)).suffix.lower() == ".parquet":
+        return read_parquet(path)
+    return read_csv(path)
+
+
+def read_parquet(path) -> Result:
+    """A Parquet result file (needs pyarrow); Integer and Boolean columns become floats, as
+    they read from CSV."""
+    import pyarrow.parquet as pq
+
+    path = str(path)
+    t = pq.read_table(path)
+    cols = list(t.column_names)
+    if not cols or cols[0] != "time":
+        raise ValueError(f"{path}: the first column must be 'time', not {cols[:1]}")
+    data = np.zeros((t.num_rows, len(cols)))
+    for j, c in enumerate(t.columns):
+        data[:, j] = c.to_numpy().astype(float)
+    return Result(path, cols, data)
 
 
 def read_csv(path) -> Result:
@@ -69,6 +121,8 @@ class Comparison:
     eps: float
     diffs: List[SignalDiff] = field(default_factory=list)
     problems: List[str] = field(default_factory=list)
+    #: Every compared value has the same bits in both (NaN payloads and the sign of zero too).
+    bit_identical: bool = False
 
     @property
     def ok(self) -> bool:
@@ -89,7 +143,7 @@ class Comparison:
         if w is not None:
             s += (f"; worst {w.name}: max|a-b| = {w.max_abs_diff:.3e}, scale {w.scale:.3e}, "
                   f"relative {w.ratio:.3e}")
-            if all(d.max_abs_diff == 0.0 for d in self.diffs):
+            if self.bit_identical:
                 s += " (bit-identical)"
         for p in self.problems:
             s += f"\n  {p}"
@@ -133,12 +187,17 @@ def compare(a: Result, b: Result, eps: float = 1e-12, include_time: bool = True)
     if a.data.shape[0] != b.data.shape[0]:
         c.problems.append(f"{a.data.shape[0]} rows in {a.path}, {b.data.shape[0]} in {b.path}")
         return c
+    same = not c.problems
     for name in a.columns:
         if name not in sb or (name == "time" and not include_time):
             continue
-        c.diffs.append(_diff(name, a[name], b[name], eps))
+        x, y = a[name], b[name]
+        c.diffs.append(_diff(name, x, y, eps))
+        same = same and np.array_equal(x.view(np.int64), y.view(np.int64))
+    c.bit_identical = same
     return c
 
 
 def compare_files(pa, pb, eps: float = 1e-12) -> Comparison:
-    return compare(read_csv(pa), read_csv(pb), eps)
+    """Compares two result files (CSV or Parquet, by extension)."""
+    return compare(read_results(pa), read_results(pb), eps)

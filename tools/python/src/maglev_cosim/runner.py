@@ -30,8 +30,9 @@ A component with its own step H_c = m·h takes part only at its own points n = 0
 Error control (``--error-control TOL``) is step doubling with FMU-state rollback, as in the
 Rust master (steps h/2^k, k ≤ 10, integer ticks of h/2^11).
 
-CSV: header ``time,comp.var,...``; Real values and time as Rust's ``{:.16e}`` (17 significant
-digits, e.g. ``1.0000000000000000e-3``); Integer and Boolean columns as integers. Default
+CSV: header ``time,comp.var,...``; Real values and time in the shortest form that reads back
+to the same float, laid out as the Rust master writes it (``results.format_f64``: ``0.001``,
+``1.5e-7``); Integer and Boolean columns as integers. Default
 recording set: every non-String output of every component, components in SSD order, variables
 in model-description order.
 """
@@ -53,6 +54,7 @@ from fmpy.fmi1 import FMICallException
 from . import ssp as sspmod
 from .fmu import BOOLEAN, INTEGER, REAL, STRING, CosimError, Slave, unit_of, value_kind
 from .graph import GET, AlgebraicLoop, PortGraph
+from .results import format_f64
 
 KMAX = 10
 #: error control counts time in ticks of h/2^(KMAX+1), so that the smallest step h/2^KMAX still
@@ -69,17 +71,6 @@ def rust_round(v: float) -> float:
     f = math.floor(a)
     r = f + 1.0 if a - f >= 0.5 else f
     return math.copysign(r, v)
-
-
-def fmt_e16(x: float) -> str:
-    """Rust's ``format!("{x:.16e}")``."""
-    if math.isnan(x):
-        return "NaN"
-    if math.isinf(x):
-        return "inf" if x > 0 else "-inf"
-    s = "%.16e" % x
-    mant, exp = s.split("e")
-    return f"{mant}e{int(exp)}"
 
 
 def parse_f64(s: str) -> Optional[float]:
@@ -817,9 +808,9 @@ class Simulation:
         return "time" + "".join("," + c for c in self.columns) + "\n"
 
     def format_row(self, t: float) -> str:
-        parts = [fmt_e16(t)]
+        parts = [format_f64(t)]
         for v, is_int in zip(self.row, self.col_int):
-            parts.append(str(int(v)) if is_int else fmt_e16(v))
+            parts.append(str(int(v)) if is_int else format_f64(v))
         return ",".join(parts) + "\n"
 
     def run(self, w) -> Summary:
