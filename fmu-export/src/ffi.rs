@@ -1,6 +1,7 @@
 //! Helpers shared by the FMI 2.0 and 3.0 C layers: the instance handle, the call guard that
 //! keeps panics on this side of the ABI, and checked pointer-to-slice conversions.
 
+use crate::api::{ApiFn, Shape, States};
 use crate::instance::{CallError, CallResult, Instance, Mode};
 use crate::logger::Status;
 use crate::model::Model;
@@ -51,15 +52,16 @@ pub fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     }
 }
 
-/// Runs `f` on the instance behind `c`: null and foreign pointers are refused, errors are
-/// logged with the function's name, a panic is caught, logged and makes the instance fatal.
+/// Runs `f` on the instance behind `c`: null and foreign pointers are refused, and so is a
+/// call in a state the function's [`ApiFn`] entry does not allow; errors are logged with the
+/// function's name, a panic is caught, logged and makes the instance fatal.
 /// Returns the status code (0 OK … 4 Fatal), the same numbers in FMI 2.0 and 3.0.
 ///
 /// # Safety
 /// `c` must be null or a live handle of this model.
 pub unsafe fn guard<M: Model>(
     c: *mut c_void,
-    fname: &str,
+    func: &'static ApiFn,
     f: impl FnOnce(&mut Instance<M>) -> CallResult,
 ) -> i32 {
     if c.is_null() {
@@ -70,13 +72,24 @@ pub unsafe fn guard<M: Model>(
         return Status::Error as i32;
     }
     let inst: *mut Instance<M> = &mut (*h).inst;
-    if (*inst).mode == Mode::Fatal && fname != "fmi2FreeInstance" {
+    let fname = func.name();
+    let mode = (*inst).mode;
+    if mode == Mode::Fatal {
         (*inst).log.log(
             Status::Fatal,
             "logStatusFatal",
             &format!("{fname}: the instance had a fatal error; only freeing it is allowed"),
         );
         return Status::Fatal as i32;
+    }
+    if func.shape != Shape::Unsupported && !func.allowed.contains(mode) {
+        (*inst).log.error(&format!(
+            "{fname}: {} is not allowed in state {mode:?} (allowed in: {}){}",
+            func.short_name(),
+            func.allowed.names(),
+            state_hint(mode, func.allowed)
+        ));
+        return Status::Error as i32;
     }
     if (*inst).log.enabled(Status::Ok, "logCalls") {
         (*inst).log.log(Status::Ok, "logCalls", fname);
@@ -112,6 +125,19 @@ fn check_len(n: usize, what: &str) -> Result<(), CallError> {
         )));
     }
     Ok(())
+}
+
+/// What the importer has to do first, for the message of a call in the wrong state.
+fn state_hint(mode: Mode, allowed: States) -> &'static str {
+    match mode {
+        Mode::Instantiated if allowed.contains(Mode::Initialization) => {
+            "; enter initialization mode first"
+        }
+        Mode::Initialization if allowed.contains(Mode::Step) => "; exit initialization mode first",
+        Mode::Error => "; restore a saved FMU state or reset the instance",
+        Mode::Terminated => "; reset the instance to simulate again",
+        _ => "",
+    }
 }
 
 /// A C array as a slice; null is accepted only for zero length, and at most

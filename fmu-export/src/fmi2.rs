@@ -1,6 +1,7 @@
 //! The FMI 2.0 Co-Simulation C interface, generic over the model. The `export_fmu!` macro
 //! instantiates every function of `fmi2Functions.h` with these.
 
+use crate::api::ApiFn;
 use crate::ffi::{cstr, cstrs, guard, slice, slice_mut, unsupported, Handle};
 use crate::instance::{CallError, Instance, Snapshot};
 use crate::logger::{Fmi2LoggerFn, Logger, Sink, Status};
@@ -92,7 +93,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     cats: *const *const c_char,
 ) -> Fmi2Status {
-    guard::<M>(c, "fmi2SetDebugLogging", |i| {
+    guard::<M>(c, crate::api_fn!("fmi2SetDebugLogging"), |i| {
         i.set_debug_logging(on != 0, &cstrs(cats, n, "categories")?)
     })
 }
@@ -107,7 +108,7 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_defined: c_int,
     stop: f64,
 ) -> Fmi2Status {
-    guard::<M>(c, "fmi2SetupExperiment", |i| {
+    guard::<M>(c, crate::api_fn!("fmi2SetupExperiment"), |i| {
         i.setup_experiment(start, (stop_defined != 0).then_some(stop))
     })
 }
@@ -115,7 +116,7 @@ pub unsafe fn setup_experiment<M: Model>(
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    guard::<M>(c, "fmi2EnterInitializationMode", |i| {
+    guard::<M>(c, crate::api_fn!("fmi2EnterInitializationMode"), |i| {
         let t = i.time();
         i.enter_initialization(t, None)
     })
@@ -124,19 +125,21 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Statu
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    guard::<M>(c, "fmi2ExitInitializationMode", |i| i.exit_initialization())
+    guard::<M>(c, crate::api_fn!("fmi2ExitInitializationMode"), |i| {
+        i.exit_initialization()
+    })
 }
 
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn terminate<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    guard::<M>(c, "fmi2Terminate", |i| i.terminate())
+    guard::<M>(c, crate::api_fn!("fmi2Terminate"), |i| i.terminate())
 }
 
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    guard::<M>(c, "fmi2Reset", |i| i.reset())
+    guard::<M>(c, crate::api_fn!("fmi2Reset"), |i| i.reset())
 }
 
 /// # Safety
@@ -147,7 +150,7 @@ pub unsafe fn get_real<M: Model>(
     n: usize,
     v: *mut f64,
 ) -> Fmi2Status {
-    guard::<M>(c, "fmi2GetReal", |i| {
+    guard::<M>(c, crate::api_fn!("fmi2GetReal"), |i| {
         i.get_real(slice(vr, n, "vr")?, slice_mut(v, n, "value")?)
     })
 }
@@ -160,7 +163,7 @@ pub unsafe fn get_integer<M: Model>(
     n: usize,
     v: *mut c_int,
 ) -> Fmi2Status {
-    guard::<M>(c, "fmi2GetInteger", |i| {
+    guard::<M>(c, crate::api_fn!("fmi2GetInteger"), |i| {
         i.get_int(slice(vr, n, "vr")?, slice_mut(v, n, "value")?)
     })
 }
@@ -173,7 +176,7 @@ pub unsafe fn get_boolean<M: Model>(
     n: usize,
     v: *mut c_int,
 ) -> Fmi2Status {
-    guard::<M>(c, "fmi2GetBoolean", |i| {
+    guard::<M>(c, crate::api_fn!("fmi2GetBoolean"), |i| {
         i.get_bool(slice(vr, n, "vr")?, slice_mut(v, n, "value")?, c_int::from)
     })
 }
@@ -186,7 +189,7 @@ pub unsafe fn get_string<M: Model>(
     n: usize,
     v: *mut *const c_char,
 ) -> Fmi2Status {
-    guard::<M>(c, "fmi2GetString", |i| {
+    guard::<M>(c, crate::api_fn!("fmi2GetString"), |i| {
         i.get_string(slice(vr, n, "vr")?, slice_mut(v, n, "value")?)
     })
 }
@@ -199,7 +202,7 @@ pub unsafe fn set_real<M: Model>(
     n: usize,
     v: *const f64,
 ) -> Fmi2Status {
-    guard::<M>(c, "fmi2SetReal", |i| {
+    guard::<M>(c, crate::api_fn!("fmi2SetReal"), |i| {
         i.set_real(slice(vr, n, "vr")?, slice(v, n, "value")?)
     })
 }
@@ -212,7 +215,7 @@ pub unsafe fn set_integer<M: Model>(
     n: usize,
     v: *const c_int,
 ) -> Fmi2Status {
-    guard::<M>(c, "fmi2SetInteger", |i| {
+    guard::<M>(c, crate::api_fn!("fmi2SetInteger"), |i| {
         i.set_int(slice(vr, n, "vr")?, slice(v, n, "value")?)
     })
 }
@@ -225,7 +228,7 @@ pub unsafe fn set_boolean<M: Model>(
     n: usize,
     v: *const c_int,
 ) -> Fmi2Status {
-    guard::<M>(c, "fmi2SetBoolean", |i| {
+    guard::<M>(c, crate::api_fn!("fmi2SetBoolean"), |i| {
         i.set_bool(slice(vr, n, "vr")?, slice(v, n, "value")?)
     })
 }
@@ -238,7 +241,7 @@ pub unsafe fn set_string<M: Model>(
     n: usize,
     v: *const *const c_char,
 ) -> Fmi2Status {
-    guard::<M>(c, "fmi2SetString", |i| {
+    guard::<M>(c, crate::api_fn!("fmi2SetString"), |i| {
         i.set_string(slice(vr, n, "vr")?, &cstrs(v, n, "value")?)
     })
 }
@@ -251,13 +254,13 @@ pub unsafe fn do_step<M: Model>(
     h: f64,
     _no_set_prior: c_int,
 ) -> Fmi2Status {
-    guard::<M>(c, "fmi2DoStep", |i| i.do_step(t, h))
+    guard::<M>(c, crate::api_fn!("fmi2DoStep"), |i| i.do_step(t, h))
 }
 
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn cancel_step<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    guard::<M>(c, "fmi2CancelStep", |_| {
+    guard::<M>(c, crate::api_fn!("fmi2CancelStep"), |_| {
         Err(CallError(
             "no asynchronous step to cancel: doStep never returns fmi2Pending".into(),
         ))
@@ -289,7 +292,7 @@ unsafe fn state_ref<'a>(state: *const c_void) -> Result<&'a Snapshot, CallError>
 pub unsafe fn get_fmu_state<M: Model>(
     c: *mut c_void,
     state: *mut *mut c_void,
-    fname: &str,
+    fname: &'static ApiFn,
 ) -> c_int {
     guard::<M>(c, fname, |i| {
         store_state(state, i.get_state()?)?;
@@ -299,7 +302,11 @@ pub unsafe fn get_fmu_state<M: Model>(
 
 /// # Safety
 /// FMI pointer rules.
-pub unsafe fn set_fmu_state<M: Model>(c: *mut c_void, state: *mut c_void, fname: &str) -> c_int {
+pub unsafe fn set_fmu_state<M: Model>(
+    c: *mut c_void,
+    state: *mut c_void,
+    fname: &'static ApiFn,
+) -> c_int {
     guard::<M>(c, fname, |i| i.set_state(state_ref(state)?))
 }
 
@@ -308,7 +315,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: *mut c_void, state: *mut c_void, fname:
 pub unsafe fn free_fmu_state<M: Model>(
     c: *mut c_void,
     state: *mut *mut c_void,
-    fname: &str,
+    fname: &'static ApiFn,
 ) -> c_int {
     guard::<M>(c, fname, |_| {
         if !state.is_null() && !(*state).is_null() {
@@ -325,7 +332,7 @@ pub unsafe fn serialized_size<M: Model>(
     c: *mut c_void,
     state: *mut c_void,
     size: *mut usize,
-    fname: &str,
+    fname: &'static ApiFn,
 ) -> c_int {
     guard::<M>(c, fname, |i| {
         if size.is_null() {
@@ -343,7 +350,7 @@ pub unsafe fn serialize<M: Model>(
     state: *mut c_void,
     bytes: *mut u8,
     size: usize,
-    fname: &str,
+    fname: &'static ApiFn,
 ) -> c_int {
     guard::<M>(c, fname, |i| {
         let data = i.serialize(state_ref(state)?);
@@ -368,7 +375,7 @@ pub unsafe fn deserialize<M: Model>(
     bytes: *const u8,
     size: usize,
     state: *mut *mut c_void,
-    fname: &str,
+    fname: &'static ApiFn,
 ) -> c_int {
     guard::<M>(c, fname, |i| {
         if size > MAX_STATE_BYTES {
@@ -405,7 +412,7 @@ unsafe fn slice_bytes<'a>(p: *const u8, n: usize) -> Result<&'a [u8], CallError>
 /// # Safety
 /// FMI 2.0 pointer rules.
 pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: c_int, v: *mut f64) -> Fmi2Status {
-    guard::<M>(c, "fmi2GetRealStatus", |i| {
+    guard::<M>(c, crate::api_fn!("fmi2GetRealStatus"), |i| {
         if kind != 2 {
             return Err(CallError(format!(
                 "status kind {kind} has no Real value (only fmi2LastSuccessfulTime)"
@@ -426,7 +433,7 @@ pub unsafe fn get_boolean_status<M: Model>(
     kind: c_int,
     v: *mut c_int,
 ) -> Fmi2Status {
-    guard::<M>(c, "fmi2GetBooleanStatus", |_| {
+    guard::<M>(c, crate::api_fn!("fmi2GetBooleanStatus"), |_| {
         if kind != 3 {
             return Err(CallError(format!(
                 "status kind {kind} has no Boolean value (only fmi2Terminated)"
@@ -442,10 +449,14 @@ pub unsafe fn get_boolean_status<M: Model>(
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn get_status_unavailable<M: Model>(c: Fmi2Component, fname: &str) -> Fmi2Status {
+pub unsafe fn get_status_unavailable<M: Model>(
+    c: Fmi2Component,
+    fname: &'static ApiFn,
+) -> Fmi2Status {
     guard::<M>(c, fname, |i| {
         i.log.warning(&format!(
-            "{fname}: doStep is synchronous; no pending step status exists"
+            "{}: doStep is synchronous; no pending step status exists",
+            fname.name()
         ));
         Ok(Status::Discard)
     })
@@ -453,7 +464,11 @@ pub unsafe fn get_status_unavailable<M: Model>(c: Fmi2Component, fname: &str) ->
 
 /// # Safety
 /// FMI 2.0 pointer rules.
-pub unsafe fn unsupported_call<M: Model>(c: *mut c_void, fname: &str, why: &str) -> c_int {
+pub unsafe fn unsupported_call<M: Model>(
+    c: *mut c_void,
+    fname: &'static ApiFn,
+    why: &str,
+) -> c_int {
     if c.is_null() {
         return ERROR;
     }
@@ -601,18 +616,18 @@ macro_rules! export_fmi2 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(c: *mut c_void, s: *mut *mut c_void) -> c_int {
-                f::get_fmu_state::<$M>(c, s, "fmi2GetFMUstate")
+                f::get_fmu_state::<$M>(c, s, $crate::api_fn!("fmi2GetFMUstate"))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetFMUstate(c: *mut c_void, s: *mut c_void) -> c_int {
-                f::set_fmu_state::<$M>(c, s, "fmi2SetFMUstate")
+                f::set_fmu_state::<$M>(c, s, $crate::api_fn!("fmi2SetFMUstate"))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeFMUstate(
                 c: *mut c_void,
                 s: *mut *mut c_void,
             ) -> c_int {
-                f::free_fmu_state::<$M>(c, s, "fmi2FreeFMUstate")
+                f::free_fmu_state::<$M>(c, s, $crate::api_fn!("fmi2FreeFMUstate"))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
@@ -620,7 +635,7 @@ macro_rules! export_fmi2 {
                 s: *mut c_void,
                 size: *mut usize,
             ) -> c_int {
-                f::serialized_size::<$M>(c, s, size, "fmi2SerializedFMUstateSize")
+                f::serialized_size::<$M>(c, s, size, $crate::api_fn!("fmi2SerializedFMUstateSize"))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
@@ -629,7 +644,13 @@ macro_rules! export_fmi2 {
                 b: *mut c_char,
                 size: usize,
             ) -> c_int {
-                f::serialize::<$M>(c, s, b.cast(), size, "fmi2SerializeFMUstate")
+                f::serialize::<$M>(
+                    c,
+                    s,
+                    b.cast(),
+                    size,
+                    $crate::api_fn!("fmi2SerializeFMUstate"),
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
@@ -638,7 +659,13 @@ macro_rules! export_fmi2 {
                 size: usize,
                 s: *mut *mut c_void,
             ) -> c_int {
-                f::deserialize::<$M>(c, b.cast(), size, s, "fmi2DeSerializeFMUstate")
+                f::deserialize::<$M>(
+                    c,
+                    b.cast(),
+                    size,
+                    s,
+                    $crate::api_fn!("fmi2DeSerializeFMUstate"),
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
@@ -652,7 +679,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 f::unsupported_call::<$M>(
                     c,
-                    "fmi2GetDirectionalDerivative",
+                    $crate::api_fn!("fmi2GetDirectionalDerivative"),
                     "directional derivatives (providesDirectionalDerivative=false)",
                 )
             }
@@ -666,7 +693,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 f::unsupported_call::<$M>(
                     c,
-                    "fmi2SetRealInputDerivatives",
+                    $crate::api_fn!("fmi2SetRealInputDerivatives"),
                     "input derivatives (canInterpolateInputs=false)",
                 )
             }
@@ -680,7 +707,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 f::unsupported_call::<$M>(
                     c,
-                    "fmi2GetRealOutputDerivatives",
+                    $crate::api_fn!("fmi2GetRealOutputDerivatives"),
                     "output derivatives (maxOutputDerivativeOrder=0)",
                 )
             }
@@ -703,7 +730,7 @@ macro_rules! export_fmi2 {
                 _k: c_int,
                 _v: *mut c_int,
             ) -> c_int {
-                f::get_status_unavailable::<$M>(c, "fmi2GetStatus")
+                f::get_status_unavailable::<$M>(c, $crate::api_fn!("fmi2GetStatus"))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealStatus(
@@ -719,7 +746,7 @@ macro_rules! export_fmi2 {
                 _k: c_int,
                 _v: *mut c_int,
             ) -> c_int {
-                f::get_status_unavailable::<$M>(c, "fmi2GetIntegerStatus")
+                f::get_status_unavailable::<$M>(c, $crate::api_fn!("fmi2GetIntegerStatus"))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
@@ -735,23 +762,35 @@ macro_rules! export_fmi2 {
                 _k: c_int,
                 _v: *mut *const c_char,
             ) -> c_int {
-                f::get_status_unavailable::<$M>(c, "fmi2GetStringStatus")
+                f::get_status_unavailable::<$M>(c, $crate::api_fn!("fmi2GetStringStatus"))
             }
             // Model Exchange: this FMU is Co-Simulation only.
             #[no_mangle]
             pub unsafe extern "C" fn fmi2EnterEventMode(c: *mut c_void) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi2EnterEventMode", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi2EnterEventMode"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2NewDiscreteStates(
                 c: *mut c_void,
                 _e: *mut c_void,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi2NewDiscreteStates", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi2NewDiscreteStates"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: *mut c_void) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi2EnterContinuousTimeMode", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi2EnterContinuousTimeMode"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
@@ -760,11 +799,15 @@ macro_rules! export_fmi2 {
                 _e: *mut c_int,
                 _t: *mut c_int,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi2CompletedIntegratorStep", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi2CompletedIntegratorStep"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetTime(c: *mut c_void, _t: f64) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi2SetTime", "Model Exchange")
+                f::unsupported_call::<$M>(c, $crate::api_fn!("fmi2SetTime"), "Model Exchange")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetContinuousStates(
@@ -772,7 +815,11 @@ macro_rules! export_fmi2 {
                 _x: *const f64,
                 _n: usize,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi2SetContinuousStates", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi2SetContinuousStates"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDerivatives(
@@ -780,7 +827,11 @@ macro_rules! export_fmi2 {
                 _x: *mut f64,
                 _n: usize,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi2GetDerivatives", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi2GetDerivatives"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetEventIndicators(
@@ -788,7 +839,11 @@ macro_rules! export_fmi2 {
                 _x: *mut f64,
                 _n: usize,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi2GetEventIndicators", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi2GetEventIndicators"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetContinuousStates(
@@ -796,7 +851,11 @@ macro_rules! export_fmi2 {
                 _x: *mut f64,
                 _n: usize,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi2GetContinuousStates", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi2GetContinuousStates"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
@@ -804,7 +863,11 @@ macro_rules! export_fmi2 {
                 _x: *mut f64,
                 _n: usize,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi2GetNominalsOfContinuousStates", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi2GetNominalsOfContinuousStates"),
+                    "Model Exchange",
+                )
             }
         };
     };

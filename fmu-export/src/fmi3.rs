@@ -2,6 +2,7 @@
 //! instantiates every function of `fmi3Functions.h` with these; Model Exchange, Scheduled
 //! Execution, clocks, event mode and derivatives return fmi3Error with a log message.
 
+use crate::api::ApiFn;
 use crate::ffi::{cstr, cstrs, guard, slice, slice_mut, unsupported, Handle};
 use crate::instance::{CallError, Instance};
 use crate::logger::{Fmi3LogFn, Logger, Sink, Status};
@@ -75,13 +76,16 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
 /// # Safety
 /// `log_message` as in the standard.
 pub unsafe fn instantiate_unsupported(
-    what: &str,
+    what: &'static ApiFn,
     env: *mut c_void,
     log_message: Option<Fmi3LogFn>,
 ) -> Fmi3Instance {
     if let Some(f) = log_message {
         let mut log = Logger::new(Sink::Fmi3(f, env), "", false);
-        log.error(&format!("{what}: this FMU implements Co-Simulation only"));
+        log.error(&format!(
+            "{}: this FMU implements Co-Simulation only",
+            what.name()
+        ));
     }
     std::ptr::null_mut()
 }
@@ -94,7 +98,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     cats: *const *const c_char,
 ) -> Fmi3Status {
-    guard::<M>(c, "fmi3SetDebugLogging", |i| {
+    guard::<M>(c, crate::api_fn!("fmi3SetDebugLogging"), |i| {
         i.set_debug_logging(on, &cstrs(cats, n, "categories")?)
     })
 }
@@ -109,7 +113,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     stop_defined: bool,
     stop: f64,
 ) -> Fmi3Status {
-    guard::<M>(c, "fmi3EnterInitializationMode", |i| {
+    guard::<M>(c, crate::api_fn!("fmi3EnterInitializationMode"), |i| {
         i.enter_initialization(start, stop_defined.then_some(stop))
     })
 }
@@ -117,7 +121,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(
 /// # Safety
 /// FMI 3.0 pointer rules.
 pub unsafe fn enter_step_mode<M: Model>(c: Fmi3Instance) -> Fmi3Status {
-    guard::<M>(c, "fmi3EnterStepMode", |i| {
+    guard::<M>(c, crate::api_fn!("fmi3EnterStepMode"), |i| {
         Err(CallError(format!(
             "allowed only in Event Mode, which this FMU does not have (hasEventMode = false); it enters Step Mode \
              directly from fmi3ExitInitializationMode (current state {:?})",
@@ -139,7 +143,7 @@ pub unsafe fn do_step<M: Model>(
     early_return: *mut bool,
     last_successful_time: *mut f64,
 ) -> Fmi3Status {
-    guard::<M>(c, "fmi3DoStep", |i| {
+    guard::<M>(c, crate::api_fn!("fmi3DoStep"), |i| {
         let r = i.do_step(t, h);
         for p in [event_handling_needed, terminate_simulation, early_return] {
             if !p.is_null() {
@@ -161,7 +165,7 @@ pub unsafe fn no_such_type<M: Model>(
     c: Fmi3Instance,
     vr: *const u32,
     n: usize,
-    fname: &str,
+    fname: &'static ApiFn,
     ty: &str,
 ) -> Fmi3Status {
     guard::<M>(c, fname, |_| {
@@ -187,7 +191,7 @@ fn check_count(nvr: usize, nvalues: usize) -> Result<(), CallError> {
 /// A typed getter: counts checked (all variables are scalars), then the instance reads.
 unsafe fn get_typed<M: Model, T>(
     c: Fmi3Instance,
-    fname: &str,
+    fname: &'static ApiFn,
     vr: *const u32,
     n: usize,
     v: *mut T,
@@ -207,7 +211,7 @@ unsafe fn get_typed<M: Model, T>(
 /// A typed setter: counts checked, then the instance checks and writes.
 unsafe fn set_typed<M: Model, T>(
     c: Fmi3Instance,
-    fname: &str,
+    fname: &'static ApiFn,
     vr: *const u32,
     n: usize,
     v: *const T,
@@ -229,7 +233,15 @@ pub unsafe fn get_float64<M: Model>(
     v: *mut f64,
     nv: usize,
 ) -> Fmi3Status {
-    get_typed(c, "fmi3GetFloat64", vr, n, v, nv, Instance::<M>::get_real)
+    get_typed(
+        c,
+        crate::api_fn!("fmi3GetFloat64"),
+        vr,
+        n,
+        v,
+        nv,
+        Instance::<M>::get_real,
+    )
 }
 
 /// # Safety
@@ -241,7 +253,15 @@ pub unsafe fn set_float64<M: Model>(
     v: *const f64,
     nv: usize,
 ) -> Fmi3Status {
-    set_typed(c, "fmi3SetFloat64", vr, n, v, nv, Instance::<M>::set_real)
+    set_typed(
+        c,
+        crate::api_fn!("fmi3SetFloat64"),
+        vr,
+        n,
+        v,
+        nv,
+        Instance::<M>::set_real,
+    )
 }
 
 /// # Safety
@@ -253,7 +273,15 @@ pub unsafe fn get_int32<M: Model>(
     v: *mut i32,
     nv: usize,
 ) -> Fmi3Status {
-    get_typed(c, "fmi3GetInt32", vr, n, v, nv, Instance::<M>::get_int)
+    get_typed(
+        c,
+        crate::api_fn!("fmi3GetInt32"),
+        vr,
+        n,
+        v,
+        nv,
+        Instance::<M>::get_int,
+    )
 }
 
 /// # Safety
@@ -265,7 +293,15 @@ pub unsafe fn set_int32<M: Model>(
     v: *const i32,
     nv: usize,
 ) -> Fmi3Status {
-    set_typed(c, "fmi3SetInt32", vr, n, v, nv, Instance::<M>::set_int)
+    set_typed(
+        c,
+        crate::api_fn!("fmi3SetInt32"),
+        vr,
+        n,
+        v,
+        nv,
+        Instance::<M>::set_int,
+    )
 }
 
 /// # Safety
@@ -279,7 +315,7 @@ pub unsafe fn get_boolean<M: Model>(
 ) -> Fmi3Status {
     get_typed(
         c,
-        "fmi3GetBoolean",
+        crate::api_fn!("fmi3GetBoolean"),
         vr,
         n,
         v,
@@ -300,7 +336,7 @@ pub unsafe fn set_boolean<M: Model>(
     // Read the bytes, not `bool`s: an importer may pass any non-zero byte for true.
     set_typed(
         c,
-        "fmi3SetBoolean",
+        crate::api_fn!("fmi3SetBoolean"),
         vr,
         n,
         v.cast::<u8>(),
@@ -318,7 +354,15 @@ pub unsafe fn get_string<M: Model>(
     v: *mut *const c_char,
     nv: usize,
 ) -> Fmi3Status {
-    get_typed(c, "fmi3GetString", vr, n, v, nv, Instance::<M>::get_string)
+    get_typed(
+        c,
+        crate::api_fn!("fmi3GetString"),
+        vr,
+        n,
+        v,
+        nv,
+        Instance::<M>::get_string,
+    )
 }
 
 /// # Safety
@@ -330,7 +374,7 @@ pub unsafe fn set_string<M: Model>(
     v: *const *const c_char,
     nv: usize,
 ) -> Fmi3Status {
-    guard::<M>(c, "fmi3SetString", |i| {
+    guard::<M>(c, crate::api_fn!("fmi3SetString"), |i| {
         check_count(n, nv)?;
         i.set_string(slice(vr, n, "valueReferences")?, &cstrs(v, nv, "values")?)
     })
@@ -343,14 +387,18 @@ pub unsafe fn get_number_of_variable_dependencies<M: Model>(
     vr: u32,
     n: *mut usize,
 ) -> Fmi3Status {
-    guard::<M>(c, "fmi3GetNumberOfVariableDependencies", |i| {
-        let deps = dependencies(i, vr)?;
-        if n.is_null() {
-            return Err(CallError("nDependencies is a null pointer".into()));
-        }
-        *n = deps.len();
-        Ok(Status::Ok)
-    })
+    guard::<M>(
+        c,
+        crate::api_fn!("fmi3GetNumberOfVariableDependencies"),
+        |i| {
+            let deps = dependencies(i, vr)?;
+            if n.is_null() {
+                return Err(CallError("nDependencies is a null pointer".into()));
+            }
+            *n = deps.len();
+            Ok(Status::Ok)
+        },
+    )
 }
 
 fn dependencies<M: Model>(i: &Instance<M>, vr: u32) -> Result<&[u32], CallError> {
@@ -375,7 +423,7 @@ pub unsafe fn get_variable_dependencies<M: Model>(
     kinds: *mut c_int,
     n: usize,
 ) -> Fmi3Status {
-    guard::<M>(c, "fmi3GetVariableDependencies", |i| {
+    guard::<M>(c, crate::api_fn!("fmi3GetVariableDependencies"), |i| {
         let deps = dependencies(i, dependent)?;
         if n != deps.len() {
             return Err(CallError(format!(
@@ -399,7 +447,11 @@ pub unsafe fn get_variable_dependencies<M: Model>(
 
 /// # Safety
 /// FMI 3.0 pointer rules.
-pub unsafe fn unsupported_call<M: Model>(c: *mut c_void, fname: &str, why: &str) -> c_int {
+pub unsafe fn unsupported_call<M: Model>(
+    c: *mut c_void,
+    fname: &'static ApiFn,
+    why: &str,
+) -> c_int {
     if c.is_null() {
         return ERROR;
     }
@@ -438,7 +490,11 @@ macro_rules! export_fmi3 {
                 env: *mut c_void,
                 log: Log,
             ) -> *mut c_void {
-                f::instantiate_unsupported("fmi3InstantiateModelExchange", env, log)
+                f::instantiate_unsupported(
+                    $crate::api_fn!("fmi3InstantiateModelExchange"),
+                    env,
+                    log,
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
@@ -472,7 +528,11 @@ macro_rules! export_fmi3 {
                 _lp: *mut c_void,
                 _ulp: *mut c_void,
             ) -> *mut c_void {
-                f::instantiate_unsupported("fmi3InstantiateScheduledExecution", env, log)
+                f::instantiate_unsupported(
+                    $crate::api_fn!("fmi3InstantiateScheduledExecution"),
+                    env,
+                    log,
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3FreeInstance(c: *mut c_void) {
@@ -491,7 +551,7 @@ macro_rules! export_fmi3 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3ExitInitializationMode(c: *mut c_void) -> c_int {
-                $crate::ffi::guard::<$M>(c, "fmi3ExitInitializationMode", |i| {
+                $crate::ffi::guard::<$M>(c, $crate::api_fn!("fmi3ExitInitializationMode"), |i| {
                     i.exit_initialization()
                 })
             }
@@ -499,17 +559,17 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3EnterEventMode(c: *mut c_void) -> c_int {
                 f::unsupported_call::<$M>(
                     c,
-                    "fmi3EnterEventMode",
+                    $crate::api_fn!("fmi3EnterEventMode"),
                     "event mode (hasEventMode=false)",
                 )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3Terminate(c: *mut c_void) -> c_int {
-                $crate::ffi::guard::<$M>(c, "fmi3Terminate", |i| i.terminate())
+                $crate::ffi::guard::<$M>(c, $crate::api_fn!("fmi3Terminate"), |i| i.terminate())
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3Reset(c: *mut c_void) -> c_int {
-                $crate::ffi::guard::<$M>(c, "fmi3Reset", |i| i.reset())
+                $crate::ffi::guard::<$M>(c, $crate::api_fn!("fmi3Reset"), |i| i.reset())
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetFloat32(
@@ -519,7 +579,7 @@ macro_rules! export_fmi3 {
                 _v: *mut f32,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3GetFloat32", "Float32")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3GetFloat32"), "Float32")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetFloat64(
@@ -539,7 +599,7 @@ macro_rules! export_fmi3 {
                 _v: *mut i8,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3GetInt8", "Int8")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3GetInt8"), "Int8")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetUInt8(
@@ -549,7 +609,7 @@ macro_rules! export_fmi3 {
                 _v: *mut u8,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3GetUInt8", "UInt8")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3GetUInt8"), "UInt8")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetInt16(
@@ -559,7 +619,7 @@ macro_rules! export_fmi3 {
                 _v: *mut i16,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3GetInt16", "Int16")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3GetInt16"), "Int16")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetUInt16(
@@ -569,7 +629,7 @@ macro_rules! export_fmi3 {
                 _v: *mut u16,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3GetUInt16", "UInt16")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3GetUInt16"), "UInt16")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetInt32(
@@ -589,7 +649,7 @@ macro_rules! export_fmi3 {
                 _v: *mut u32,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3GetUInt32", "UInt32")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3GetUInt32"), "UInt32")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetInt64(
@@ -599,7 +659,7 @@ macro_rules! export_fmi3 {
                 _v: *mut i64,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3GetInt64", "Int64")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3GetInt64"), "Int64")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetUInt64(
@@ -609,7 +669,7 @@ macro_rules! export_fmi3 {
                 _v: *mut u64,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3GetUInt64", "UInt64")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3GetUInt64"), "UInt64")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetBoolean(
@@ -640,7 +700,7 @@ macro_rules! export_fmi3 {
                 _v: *mut *const u8,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3GetBinary", "Binary")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3GetBinary"), "Binary")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetClock(
@@ -649,7 +709,7 @@ macro_rules! export_fmi3 {
                 n: usize,
                 _v: *mut bool,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3GetClock", "Clock")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3GetClock"), "Clock")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetFloat32(
@@ -659,7 +719,7 @@ macro_rules! export_fmi3 {
                 _v: *const f32,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3SetFloat32", "Float32")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3SetFloat32"), "Float32")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetFloat64(
@@ -679,7 +739,7 @@ macro_rules! export_fmi3 {
                 _v: *const i8,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3SetInt8", "Int8")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3SetInt8"), "Int8")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetUInt8(
@@ -689,7 +749,7 @@ macro_rules! export_fmi3 {
                 _v: *const u8,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3SetUInt8", "UInt8")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3SetUInt8"), "UInt8")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetInt16(
@@ -699,7 +759,7 @@ macro_rules! export_fmi3 {
                 _v: *const i16,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3SetInt16", "Int16")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3SetInt16"), "Int16")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetUInt16(
@@ -709,7 +769,7 @@ macro_rules! export_fmi3 {
                 _v: *const u16,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3SetUInt16", "UInt16")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3SetUInt16"), "UInt16")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetInt32(
@@ -729,7 +789,7 @@ macro_rules! export_fmi3 {
                 _v: *const u32,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3SetUInt32", "UInt32")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3SetUInt32"), "UInt32")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetInt64(
@@ -739,7 +799,7 @@ macro_rules! export_fmi3 {
                 _v: *const i64,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3SetInt64", "Int64")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3SetInt64"), "Int64")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetUInt64(
@@ -749,7 +809,7 @@ macro_rules! export_fmi3 {
                 _v: *const u64,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3SetUInt64", "UInt64")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3SetUInt64"), "UInt64")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetBoolean(
@@ -780,7 +840,7 @@ macro_rules! export_fmi3 {
                 _v: *const *const u8,
                 _nv: usize,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3SetBinary", "Binary")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3SetBinary"), "Binary")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetClock(
@@ -789,7 +849,7 @@ macro_rules! export_fmi3 {
                 n: usize,
                 _v: *const bool,
             ) -> c_int {
-                f::no_such_type::<$M>(c, vr, n, "fmi3SetClock", "Clock")
+                f::no_such_type::<$M>(c, vr, n, $crate::api_fn!("fmi3SetClock"), "Clock")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
@@ -813,18 +873,18 @@ macro_rules! export_fmi3 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetFMUState(c: *mut c_void, s: *mut *mut c_void) -> c_int {
-                $crate::fmi2::get_fmu_state::<$M>(c, s, "fmi3GetFMUState")
+                $crate::fmi2::get_fmu_state::<$M>(c, s, $crate::api_fn!("fmi3GetFMUState"))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetFMUState(c: *mut c_void, s: *mut c_void) -> c_int {
-                $crate::fmi2::set_fmu_state::<$M>(c, s, "fmi3SetFMUState")
+                $crate::fmi2::set_fmu_state::<$M>(c, s, $crate::api_fn!("fmi3SetFMUState"))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3FreeFMUState(
                 c: *mut c_void,
                 s: *mut *mut c_void,
             ) -> c_int {
-                $crate::fmi2::free_fmu_state::<$M>(c, s, "fmi3FreeFMUState")
+                $crate::fmi2::free_fmu_state::<$M>(c, s, $crate::api_fn!("fmi3FreeFMUState"))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
@@ -832,7 +892,12 @@ macro_rules! export_fmi3 {
                 s: *mut c_void,
                 size: *mut usize,
             ) -> c_int {
-                $crate::fmi2::serialized_size::<$M>(c, s, size, "fmi3SerializedFMUStateSize")
+                $crate::fmi2::serialized_size::<$M>(
+                    c,
+                    s,
+                    size,
+                    $crate::api_fn!("fmi3SerializedFMUStateSize"),
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SerializeFMUState(
@@ -841,7 +906,13 @@ macro_rules! export_fmi3 {
                 b: *mut u8,
                 size: usize,
             ) -> c_int {
-                $crate::fmi2::serialize::<$M>(c, s, b, size, "fmi3SerializeFMUState")
+                $crate::fmi2::serialize::<$M>(
+                    c,
+                    s,
+                    b,
+                    size,
+                    $crate::api_fn!("fmi3SerializeFMUState"),
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3DeserializeFMUState(
@@ -850,7 +921,13 @@ macro_rules! export_fmi3 {
                 size: usize,
                 s: *mut *mut c_void,
             ) -> c_int {
-                $crate::fmi2::deserialize::<$M>(c, b, size, s, "fmi3DeserializeFMUState")
+                $crate::fmi2::deserialize::<$M>(
+                    c,
+                    b,
+                    size,
+                    s,
+                    $crate::api_fn!("fmi3DeserializeFMUState"),
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
@@ -866,7 +943,7 @@ macro_rules! export_fmi3 {
             ) -> c_int {
                 f::unsupported_call::<$M>(
                     c,
-                    "fmi3GetDirectionalDerivative",
+                    $crate::api_fn!("fmi3GetDirectionalDerivative"),
                     "directional derivatives (providesDirectionalDerivatives=false)",
                 )
             }
@@ -884,7 +961,7 @@ macro_rules! export_fmi3 {
             ) -> c_int {
                 f::unsupported_call::<$M>(
                     c,
-                    "fmi3GetAdjointDerivative",
+                    $crate::api_fn!("fmi3GetAdjointDerivative"),
                     "adjoint derivatives (providesAdjointDerivatives=false)",
                 )
             }
@@ -892,7 +969,7 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3EnterConfigurationMode(c: *mut c_void) -> c_int {
                 f::unsupported_call::<$M>(
                     c,
-                    "fmi3EnterConfigurationMode",
+                    $crate::api_fn!("fmi3EnterConfigurationMode"),
                     "configuration mode (the FMU has no structural parameters)",
                 )
             }
@@ -900,7 +977,7 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3ExitConfigurationMode(c: *mut c_void) -> c_int {
                 f::unsupported_call::<$M>(
                     c,
-                    "fmi3ExitConfigurationMode",
+                    $crate::api_fn!("fmi3ExitConfigurationMode"),
                     "configuration mode (the FMU has no structural parameters)",
                 )
             }
@@ -912,7 +989,11 @@ macro_rules! export_fmi3 {
                 _i: *mut f64,
                 _q: *mut c_int,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3GetIntervalDecimal", "clocks (the FMU has none)")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3GetIntervalDecimal"),
+                    "clocks (the FMU has none)",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetIntervalFraction(
@@ -923,7 +1004,11 @@ macro_rules! export_fmi3 {
                 _r: *mut u64,
                 _q: *mut c_int,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3GetIntervalFraction", "clocks (the FMU has none)")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3GetIntervalFraction"),
+                    "clocks (the FMU has none)",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetShiftDecimal(
@@ -932,7 +1017,11 @@ macro_rules! export_fmi3 {
                 _n: usize,
                 _s: *mut f64,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3GetShiftDecimal", "clocks (the FMU has none)")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3GetShiftDecimal"),
+                    "clocks (the FMU has none)",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetShiftFraction(
@@ -942,7 +1031,11 @@ macro_rules! export_fmi3 {
                 _s: *mut u64,
                 _r: *mut u64,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3GetShiftFraction", "clocks (the FMU has none)")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3GetShiftFraction"),
+                    "clocks (the FMU has none)",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetIntervalDecimal(
@@ -951,7 +1044,11 @@ macro_rules! export_fmi3 {
                 _n: usize,
                 _i: *const f64,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3SetIntervalDecimal", "clocks (the FMU has none)")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3SetIntervalDecimal"),
+                    "clocks (the FMU has none)",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetIntervalFraction(
@@ -961,7 +1058,11 @@ macro_rules! export_fmi3 {
                 _i: *const u64,
                 _r: *const u64,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3SetIntervalFraction", "clocks (the FMU has none)")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3SetIntervalFraction"),
+                    "clocks (the FMU has none)",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetShiftDecimal(
@@ -970,7 +1071,11 @@ macro_rules! export_fmi3 {
                 _n: usize,
                 _s: *const f64,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3SetShiftDecimal", "clocks (the FMU has none)")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3SetShiftDecimal"),
+                    "clocks (the FMU has none)",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetShiftFraction(
@@ -980,13 +1085,17 @@ macro_rules! export_fmi3 {
                 _s: *const u64,
                 _r: *const u64,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3SetShiftFraction", "clocks (the FMU has none)")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3SetShiftFraction"),
+                    "clocks (the FMU has none)",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(c: *mut c_void) -> c_int {
                 f::unsupported_call::<$M>(
                     c,
-                    "fmi3EvaluateDiscreteStates",
+                    $crate::api_fn!("fmi3EvaluateDiscreteStates"),
                     "evaluation of discrete states (providesEvaluateDiscreteStates=false)",
                 )
             }
@@ -1002,13 +1111,17 @@ macro_rules! export_fmi3 {
             ) -> c_int {
                 f::unsupported_call::<$M>(
                     c,
-                    "fmi3UpdateDiscreteStates",
+                    $crate::api_fn!("fmi3UpdateDiscreteStates"),
                     "event mode (hasEventMode=false)",
                 )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(c: *mut c_void) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3EnterContinuousTimeMode", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3EnterContinuousTimeMode"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
@@ -1017,11 +1130,15 @@ macro_rules! export_fmi3 {
                 _e: *mut bool,
                 _t: *mut bool,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3CompletedIntegratorStep", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3CompletedIntegratorStep"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetTime(c: *mut c_void, _t: f64) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3SetTime", "Model Exchange")
+                f::unsupported_call::<$M>(c, $crate::api_fn!("fmi3SetTime"), "Model Exchange")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetContinuousStates(
@@ -1029,7 +1146,11 @@ macro_rules! export_fmi3 {
                 _x: *const f64,
                 _n: usize,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3SetContinuousStates", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3SetContinuousStates"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
@@ -1037,7 +1158,11 @@ macro_rules! export_fmi3 {
                 _x: *mut f64,
                 _n: usize,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3GetContinuousStateDerivatives", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3GetContinuousStateDerivatives"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetEventIndicators(
@@ -1045,7 +1170,11 @@ macro_rules! export_fmi3 {
                 _x: *mut f64,
                 _n: usize,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3GetEventIndicators", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3GetEventIndicators"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetContinuousStates(
@@ -1053,7 +1182,11 @@ macro_rules! export_fmi3 {
                 _x: *mut f64,
                 _n: usize,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3GetContinuousStates", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3GetContinuousStates"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
@@ -1061,21 +1194,33 @@ macro_rules! export_fmi3 {
                 _x: *mut f64,
                 _n: usize,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3GetNominalsOfContinuousStates", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3GetNominalsOfContinuousStates"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
                 c: *mut c_void,
                 _n: *mut usize,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3GetNumberOfEventIndicators", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3GetNumberOfEventIndicators"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
                 c: *mut c_void,
                 _n: *mut usize,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3GetNumberOfContinuousStates", "Model Exchange")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3GetNumberOfContinuousStates"),
+                    "Model Exchange",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterStepMode(c: *mut c_void) -> c_int {
@@ -1092,7 +1237,7 @@ macro_rules! export_fmi3 {
             ) -> c_int {
                 f::unsupported_call::<$M>(
                     c,
-                    "fmi3GetOutputDerivatives",
+                    $crate::api_fn!("fmi3GetOutputDerivatives"),
                     "output derivatives (maxOutputDerivativeOrder=0)",
                 )
             }
@@ -1115,7 +1260,11 @@ macro_rules! export_fmi3 {
                 _cr: u32,
                 _t: f64,
             ) -> c_int {
-                f::unsupported_call::<$M>(c, "fmi3ActivateModelPartition", "Scheduled Execution")
+                f::unsupported_call::<$M>(
+                    c,
+                    $crate::api_fn!("fmi3ActivateModelPartition"),
+                    "Scheduled Execution",
+                )
             }
         };
     };

@@ -639,7 +639,9 @@ impl<M: Model> Instance<M> {
         if r.u64().map_err(bad)? != self.spec.token_hash {
             return err("serialized state belongs to a different model or model version");
         }
+        // A fatal instance has no state to save: a serialized one in Fatal is forged.
         let mode = Mode::from_code(r.u64().map_err(bad)?)
+            .filter(|m| *m != Mode::Fatal)
             .ok_or_else(|| CallError("bad mode in serialized state".into()))?;
         let time = r.f64().map_err(bad)?;
         let start_time = r.f64().map_err(bad)?;

@@ -11,8 +11,17 @@
 //!
 //! `export_fmu!(MyModel);` in a `cdylib` crate exports every function of `fmi2Functions.h`
 //! and `fmi3Functions.h`, plus `fmu_export_model_description(version)` (2 or 3), which the
-//! bundler calls to write the XML files from the binary itself.
+//! bundler calls to write the XML files from the binary itself, and `fmu_export_api(&n)`, the
+//! layer's function list with the states each call is allowed in ([`api`]), from which the
+//! misuse tests generate their cases.
+//!
+//! Bounds: one doStep takes at most [`MAX_INTERNAL_STEPS`] internal steps (the model says how
+//! many it needs, [`Model::internal_steps`]); array arguments hold at most
+//! [`ffi::MAX_ARRAY_LEN`] elements, serialized FMU states at most [`fmi2::MAX_STATE_BYTES`].
+//! Larger requests are refused at once and change nothing. The description lives as long as
+//! an instance does ([`SpecCell`]): loading and unloading the library leaks nothing.
 
+pub mod api;
 pub mod ffi;
 pub mod fmi2;
 pub mod fmi3;
@@ -51,6 +60,14 @@ macro_rules! export_fmu {
         }
         $crate::export_fmi2!($M, __fmu_spec);
         $crate::export_fmi3!($M, __fmu_spec);
+        /// The layer's function list ([`api::ALL`]): `*n` entries, for test harnesses.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmu_export_api(n: *mut usize) -> *const $crate::api::ApiEntry {
+            if !n.is_null() {
+                *n = $crate::api::C_ENTRIES.len();
+            }
+            $crate::api::C_ENTRIES.as_ptr()
+        }
         /// `modelDescription.xml` for FMI `version` (2 or 3), or null; for the bundler. The
         /// text is built on the first call and kept for the life of the process: a tool's
         /// call, never an importer's.

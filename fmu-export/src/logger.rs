@@ -47,6 +47,8 @@ pub struct Logger {
     categories: Option<Vec<String>>,
     /// Messages kept when the sink is `Collect`.
     pub collected: Vec<(Status, String, String)>,
+    /// Keys of the one-time warnings already given ([`Logger::warn_once`]).
+    once: Vec<&'static str>,
 }
 
 // The raw environment pointer belongs to the importer, who promises one thread per instance at
@@ -61,6 +63,7 @@ impl Logger {
             debug,
             categories: None,
             collected: Vec::new(),
+            once: Vec::new(),
         }
     }
 
@@ -129,6 +132,20 @@ impl Logger {
     pub fn warning(&mut self, message: &str) {
         self.log(Status::Warning, "logStatusWarning", message);
     }
+    /// A warning given at most once per instance for `key`: the logger lives as long as the
+    /// instance, so the warning is not repeated when the model is rebuilt (initialization,
+    /// FMU-state restore) or the run is reset. `message` is formatted only when the warning is
+    /// given. Returns whether it was given now. Cheap enough to call from a hot path only
+    /// behind the model's own flag: it searches the keys given so far.
+    pub fn warn_once(&mut self, key: &'static str, message: impl FnOnce() -> String) -> bool {
+        if self.once.contains(&key) {
+            return false;
+        }
+        self.once.push(key);
+        self.warning(&message());
+        true
+    }
+
     /// A model event (debug message, category `logEvents`).
     pub fn event(&mut self, message: &str) {
         self.log(Status::Ok, "logEvents", message);

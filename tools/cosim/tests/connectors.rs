@@ -321,7 +321,7 @@ fn errors_name_the_archive_and_the_component_never_the_extraction_folder() {
         let bad = edited_member(
             &ssp,
             &d.join(format!("bad_{v}.ssp")),
-            "resources/paper_ladrc_plant.ssv",
+            "resources/paper_ladrc.ssv",
             |s| {
                 let good = r#"<ssv:Parameter name="mass"><ssv:Real value="8.14"/></ssv:Parameter>"#;
                 assert!(s.contains(good), "{s}");
@@ -339,7 +339,7 @@ fn errors_name_the_archive_and_the_component_never_the_extraction_folder() {
         assert!(!ok, "a Boolean mass must fail");
         assert!(
             err.contains(&format!(
-                "{bad_s}/resources/paper_ladrc_plant.ssv: Parameter mass"
+                "{bad_s}/resources/paper_ladrc.ssv: Parameter mass"
             )),
             "{err}"
         );
