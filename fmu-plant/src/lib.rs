@@ -188,12 +188,21 @@ impl Model for StewartPlatform {
             ("m/s", "m/s"),
             "Rate of change of the leg length",
         );
+        // Massless legs (the default) pass their axial forces straight to the base: the reaction
+        // depends on the leg forces and, through the leg lengths and rates, on the base pose and
+        // velocity — not on the base acceleration or the payload wrench. With leg masses it does
+        // depend on both (leg inertia); the structure is declared for the massless legs, so that a
+        // free bus closes no algebraic loop, and a master in Gauss–Seidel order then gives a
+        // leg-mass plant's reaction the base acceleration of the previous exchange.
+        let reaction_inputs = vrs(&[&leg_force, &base_pose, &base_vel]);
         let base_reaction = six_vars(
             t,
-            |n| Var::output(n).depends_on(&all_inputs),
+            |n| Var::output(n).depends_on(&reaction_inputs),
             ("base_reaction_", WRENCH),
             ("N", "N.m"),
-            "Wrench of the six legs on the base; torque about B's origin (components in O)",
+            "Wrench of the six legs on the base; torque about B's origin (components in O). \
+             Declared to depend on the leg forces, base pose and base velocity (massless legs; \
+             with leg masses it also depends on the base acceleration and the payload wrench)",
         );
         let leg_on_stop = std::array::from_fn(|i| {
             t.boolean(

@@ -9,6 +9,14 @@
 //! all its inputs whose sources have been read are set (one batch), then all its outputs whose
 //! feedthrough inputs have all been set are read (one batch). A round that makes no progress
 //! while ports remain means a cycle of direct feedthrough: an algebraic loop.
+//!
+//! An algebraic loop is run by **lagging** one connection per loop
+//! ([`PortGraph::gauss_seidel_lagging`]): the lagged input leaves the ordering and is written
+//! last in the exchange, from its source as read at this communication point. The outputs that
+//! depend on it directly were then read with its value from the previous communication point:
+//! one Gauss–Seidel sweep around the loop per communication point, a coupling error of one step
+//! on that connection only. The connection lagged is the first of the loop as reported (the loop
+//! starts at the first pending output in component order), so the choice is deterministic.
 #![allow(clippy::needless_range_loop)]
 
 /// What the schedule sees of a system.
@@ -25,6 +33,20 @@ pub struct PortGraph {
     /// Connections: (component, output index) -> (component, input index).
     pub edges: Vec<((usize, usize), (usize, usize))>,
 }
+
+/// A connection that the Gauss–Seidel schedule lags to break an algebraic loop.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LaggedConnection {
+    /// The source output, `component.variable`.
+    pub from: String,
+    /// The lagged input, `component.variable`.
+    pub to: String,
+    /// The loop it breaks, in cycle order as [`PortGraph::gauss_seidel`] reports it.
+    pub cycle: Vec<String>,
+}
+
+/// A port: (component, is an output, index into its outputs or inputs).
+type Node = (usize, bool, usize);
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Step {
@@ -104,14 +126,48 @@ impl PortGraph {
     /// The Gauss–Seidel schedule, or the algebraic loop as a list of ports in cycle order
     /// (`a.y`, `b.u`, `b.y`, `a.u`: a.y is connected to b.u, b.y depends directly on b.u, …).
     pub fn gauss_seidel(&self) -> Result<Vec<Step>, Vec<String>> {
+        let none: Vec<Vec<bool>> = self.inputs.iter().map(|v| vec![false; v.len()]).collect();
+        self.schedule(&none)
+            .map_err(|cyc| cyc.iter().map(|&(c, o, k)| self.port(c, o, k)).collect())
+    }
+
+    /// The Gauss–Seidel schedule with every algebraic loop broken by lagging one of its
+    /// connections (see the module doc), and the connections lagged (empty without a loop).
+    #[must_use]
+    pub fn gauss_seidel_lagging(&self) -> (Vec<Step>, Vec<LaggedConnection>) {
+        let mut lagged: Vec<Vec<bool>> = self.inputs.iter().map(|v| vec![false; v.len()]).collect();
+        let mut lags = Vec::new();
+        loop {
+            match self.schedule(&lagged) {
+                Ok(steps) => return (steps, lags),
+                Err(cyc) => {
+                    // The cycle starts at an output; the next port is the input it feeds.
+                    let (Some(&(a, true, o)), Some(&(b, false, i))) = (cyc.first(), cyc.get(1))
+                    else {
+                        unreachable!("a reported cycle alternates output, input");
+                    };
+                    lagged[b][i] = true;
+                    lags.push(LaggedConnection {
+                        from: self.port(a, true, o),
+                        to: self.port(b, false, i),
+                        cycle: cyc.iter().map(|&(c, o, k)| self.port(c, o, k)).collect(),
+                    });
+                }
+            }
+        }
+    }
+
+    /// The schedule with the `lagged` inputs out of the ordering and written at the end, or the
+    /// remaining cycle.
+    fn schedule(&self, lagged: &[Vec<bool>]) -> Result<Vec<Step>, Vec<Node>> {
         let n = self.comp_names.len();
         let src = self.source_of();
         let mut set: Vec<Vec<bool>> = self.inputs.iter().map(|v| vec![false; v.len()]).collect();
         let mut got: Vec<Vec<bool>> = self.outputs.iter().map(|v| vec![false; v.len()]).collect();
-        // Inputs without a source (not connected) count as set.
+        // Inputs without a source (not connected) and lagged inputs count as set.
         for c in 0..n {
             for (i, s) in src[c].iter().enumerate() {
-                if s.is_none() {
+                if s.is_none() || lagged[c][i] {
                     set[c][i] = true;
                 }
             }
@@ -156,6 +212,17 @@ impl PortGraph {
                 return Err(self.cycle(&set, &got, &src));
             }
         }
+        for c in 0..n {
+            let ins: Vec<usize> = (0..self.inputs[c].len())
+                .filter(|&i| lagged[c][i] && src[c][i].is_some())
+                .collect();
+            if !ins.is_empty() {
+                steps.push(Step::Set {
+                    comp: c,
+                    inputs: ins,
+                });
+            }
+        }
         Ok(steps)
     }
 
@@ -165,8 +232,7 @@ impl PortGraph {
         set: &[Vec<bool>],
         got: &[Vec<bool>],
         src: &[Vec<Option<(usize, usize)>>],
-    ) -> Vec<String> {
-        // A node: (component, is_output, index).
+    ) -> Vec<Node> {
         let mut start = None;
         'outer: for c in 0..self.comp_names.len() {
             for o in 0..self.outputs[c].len() {
@@ -179,16 +245,16 @@ impl PortGraph {
         let Some(mut node) = start else {
             return vec![];
         };
-        let mut path: Vec<(usize, bool, usize)> = Vec::new();
+        let mut path: Vec<Node> = Vec::new();
         loop {
             if let Some(pos) = path.iter().position(|p| *p == node) {
-                let mut cyc: Vec<(usize, bool, usize)> = path[pos..].to_vec();
+                let mut cyc: Vec<Node> = path[pos..].to_vec();
                 cyc.reverse();
                 // Start the report at an output.
                 if let Some(k) = cyc.iter().position(|p| p.1) {
                     cyc.rotate_left(k);
                 }
-                return cyc.iter().map(|&(c, o, k)| self.port(c, o, k)).collect();
+                return cyc;
             }
             path.push(node);
             let (c, is_out, k) = node;
@@ -337,6 +403,47 @@ mod tests {
         let j = g.jacobi();
         assert!(matches!(j[0], Step::Get { .. }));
         assert!(matches!(j.last().unwrap(), Step::Set { .. }));
+    }
+
+    /// Lagging: the loop a.y -> b.u -> b.y -> a.u, reported from b.y, is broken at b.y -> a.u,
+    /// whose input is written last; everything outside the loop keeps its order; no loop, no
+    /// lag.
+    #[test]
+    fn algebraic_loop_is_lagged_at_one_connection() {
+        let mut g = PortGraph::new(&["a", "b", "c"]);
+        g.connect(0, "y", 1, "u");
+        g.connect(1, "y", 0, "u");
+        g.depends(0, "y", "u");
+        g.depends(1, "y", "u");
+        g.connect(1, "y", 2, "u");
+        g.depends(2, "y", "u");
+        let (steps, lags) = g.gauss_seidel_lagging();
+        assert_eq!(lags.len(), 1);
+        assert_eq!((lags[0].from.as_str(), lags[0].to.as_str()), ("b.y", "a.u"));
+        assert_eq!(lags[0].cycle[0], "b.y");
+        assert_eq!(lags[0].cycle.len(), 4);
+        let order: Vec<String> = steps
+            .iter()
+            .map(|s| match s {
+                Step::Get { comp, .. } => format!("get {}", g.comp_names[*comp]),
+                Step::Set { comp, .. } => format!("set {}", g.comp_names[*comp]),
+            })
+            .collect();
+        // a.y is read with a.u from before; a.u is written last, from b.y of this point.
+        assert_eq!(order, ["get a", "set b", "get b", "set c", "get c", "set a"]);
+        // Two independent loops: two lags. A loop-free graph: none.
+        let mut g2 = PortGraph::new(&["a", "b"]);
+        g2.connect(0, "y", 0, "u");
+        g2.depends(0, "y", "u");
+        g2.connect(1, "y", 1, "u");
+        g2.depends(1, "y", "u");
+        assert_eq!(g2.gauss_seidel_lagging().1.len(), 2);
+        let mut g3 = PortGraph::new(&["a", "b"]);
+        g3.connect(0, "y", 1, "u");
+        g3.depends(1, "y", "u");
+        let (s3, l3) = g3.gauss_seidel_lagging();
+        assert!(l3.is_empty());
+        assert_eq!(s3, g3.gauss_seidel().unwrap());
     }
 
     #[test]

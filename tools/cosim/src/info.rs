@@ -1,7 +1,10 @@
-//! `cosim info` and `cosim check`.
+//! `cosim info` and `cosim check`, of an FMU or of a system (its algebraic loops included).
 
 use crate::error::Result;
 use crate::fmu::{Fmu, Instance, LogLevel};
+use crate::graph::Step;
+use crate::master::{Options, Simulation, System};
+use crate::ssp::SystemDescription;
 use model_description::{Causality, FmiVersion, Start};
 use std::fmt::Write;
 use std::path::Path;
@@ -193,4 +196,82 @@ pub fn check(path: &Path, step: Option<f64>, log: LogLevel) -> Result<String> {
         t0,
         h
     ))
+}
+
+/// Whether `path` names a system (`.ssp` or `.ssd`) rather than an FMU.
+#[must_use]
+pub fn is_system(path: &Path) -> bool {
+    matches!(
+        path.extension().and_then(|e| e.to_str()),
+        Some("ssp" | "ssd")
+    )
+}
+
+/// The algebraic loops of a system and how Gauss–Seidel runs them (one line each), or
+/// `algebraic loops: none`.
+#[must_use]
+pub fn loop_report(sys: &System) -> String {
+    let (_, lags) = sys.graph.gauss_seidel_lagging();
+    if lags.is_empty() {
+        return "algebraic loops: none (Gauss–Seidel orders every connection)\n".to_string();
+    }
+    let mut s = String::new();
+    for l in &lags {
+        let _ = writeln!(
+            s,
+            "algebraic loop: {} -> {}\n  Gauss–Seidel lags {} -> {}: that input is written last in each exchange, so the outputs depending on it directly are read with its value from the previous communication point (Jacobi lags every connection)",
+            l.cycle.join(" -> "),
+            l.cycle.first().map_or("", String::as_str),
+            l.from,
+            l.to
+        );
+    }
+    s
+}
+
+/// What a system holds: components, connections, the Gauss–Seidel order, algebraic loops.
+pub fn describe_system(desc: &SystemDescription) -> Result<String> {
+    let sys = System::new(desc, desc.load_fmus()?)?;
+    let mut s = String::new();
+    let _ = writeln!(s, "system:           {}", sys.file);
+    for (name, fmu) in sys.names.iter().zip(&sys.fmus) {
+        let _ = writeln!(s, "component {name}: {} (model {})", fmu.file, fmu.md.model_name);
+    }
+    let g = &sys.graph;
+    let _ = writeln!(s, "connections:      {}", g.edges.len());
+    let (steps, _) = g.gauss_seidel_lagging();
+    let order: Vec<String> = steps
+        .iter()
+        .map(|st| match st {
+            Step::Get { comp, outputs } => format!("get {} ({})", g.comp_names[*comp], outputs.len()),
+            Step::Set { comp, inputs } => format!("set {} ({})", g.comp_names[*comp], inputs.len()),
+        })
+        .collect();
+    let _ = writeln!(s, "Gauss–Seidel:     {}", order.join(", "));
+    s.push_str(&loop_report(&sys));
+    Ok(s)
+}
+
+/// Checks a system against its FMUs, reports its algebraic loops, and runs it for one step of
+/// `step` (default 1e-3 s) from its start time. Returns the report ending in the OK line.
+pub fn check_system(desc: &SystemDescription, step: Option<f64>) -> Result<String> {
+    let sys = System::new(desc, desc.load_fmus()?)?;
+    let mut s = loop_report(&sys);
+    let t0 = sys.start_time.unwrap_or(0.0);
+    let h = step.unwrap_or(1e-3);
+    let opts = Options {
+        start_time: Some(t0),
+        stop_time: Some(t0 + h),
+        step: h,
+        ..Options::default()
+    };
+    let mut sim = Simulation::new(&sys, &opts)?;
+    sim.run(&mut std::io::sink())?;
+    let _ = writeln!(
+        s,
+        "OK {}: {} components instantiated, initialized at t = {t0}, one step of {h} s",
+        sys.file,
+        sys.names.len()
+    );
+    Ok(s)
 }

@@ -104,15 +104,19 @@ enum Cmd {
         #[arg(long)]
         quiet: bool,
     },
-    /// Show what an FMU declares: version, capabilities, variables, dependencies.
+    /// Show what an FMU declares (version, capabilities, variables, dependencies), or what a
+    /// system (.ssp / .ssd) holds: components, connections, exchange order, algebraic loops.
     Info {
+        /// An FMU, or a system (.ssp / .ssd).
         fmu: PathBuf,
         /// Shared library to load globally first (repeat), e.g. libpython3.X.so.
         #[arg(long = "preload", value_name = "LIB")]
         preload: Vec<PathBuf>,
     },
-    /// Load, instantiate, initialize, do one step and terminate an FMU; print OK or the error.
+    /// Load, instantiate, initialize, do one step and terminate an FMU or a whole system (.ssp /
+    /// .ssd, its algebraic loops reported); print OK or the error.
     Check {
+        /// An FMU, or a system (.ssp / .ssd).
         fmu: PathBuf,
         /// Shared library to load globally first (repeat), e.g. libpython3.X.so.
         #[arg(long = "preload", value_name = "LIB")]
@@ -171,6 +175,11 @@ fn run(cli: Cli) -> Result<(), cosim::Error> {
             for p in &preload {
                 cosim::fmu::preload(p)?;
             }
+            if cosim::info::is_system(&fmu) {
+                let desc = SystemDescription::load(&fmu, &[])?;
+                print!("{}", cosim::info::describe_system(&desc)?);
+                return Ok(());
+            }
             let f = cosim::Fmu::load(&fmu)?;
             print!("{}", cosim::info::describe(&f));
         }
@@ -183,7 +192,14 @@ fn run(cli: Cli) -> Result<(), cosim::Error> {
             for p in &preload {
                 cosim::fmu::preload(p)?;
             }
-            match cosim::info::check(&fmu, step, log.into()) {
+            let result = if cosim::info::is_system(&fmu) {
+                SystemDescription::load(&fmu, &[])
+                    .and_then(|d| cosim::info::check_system(&d, step))
+                    .map(|s| s.trim_end().to_string())
+            } else {
+                cosim::info::check(&fmu, step, log.into())
+            };
+            match result {
                 Ok(s) => println!("{s}"),
                 Err(e) => {
                     println!("FAILED {e}");

@@ -22,6 +22,9 @@
 //!    plant pose outputs → controller inputs → controller forces → plant force inputs → plant
 //!    acceleration outputs. Jacobi: all connected outputs are read first, then all inputs are
 //!    written (each input takes its source as it was before any input of t_n was written).
+//!    An algebraic loop (a cycle of direct feedthrough across components) is run by lagging
+//!    one of its connections, with a warning: that input is written last, so the outputs that
+//!    depend on it directly are read with its value from t_{n−1} ([`crate::graph`]).
 //! 2. the recorded variables are read and, at output points (n a multiple of the output
 //!    interval / h, and n = N), a row is written;
 //! 3. every component doStep(t_n, h) (if n < N).
@@ -477,6 +480,22 @@ impl System {
             )
         })?;
         Ok((ci, var))
+    }
+
+    /// The Gauss–Seidel schedule with each algebraic loop broken by lagging one of its
+    /// connections ([`crate::graph`]), with a warning on stderr naming the loop and the lag.
+    pub fn gauss_seidel_lagging(&self) -> Vec<Step> {
+        let (steps, lags) = self.graph.gauss_seidel_lagging();
+        for l in &lags {
+            eprintln!(
+                "cosim: warning: {}: algebraic loop {}: Gauss–Seidel lags {} -> {} (written last in each exchange; the outputs that depend on it directly see its value from the previous communication point)",
+                self.file,
+                l.cycle.join(" -> "),
+                l.from,
+                l.to
+            );
+        }
+        steps
     }
 
     /// The Gauss–Seidel schedule, or the algebraic-loop error.
