@@ -1,5 +1,6 @@
 //! The FMI wrapper: every entry of [`PARAMETERS`] becomes a fixed parameter of its FMI type,
-//! the 24 outputs are the plant's base-motion and external-wrench inputs under the same names.
+//! the 24 outputs are the plant's base-motion and external-wrench inputs under the same names,
+//! and `bus_fx … bus_tz` the wrench of the force sources on the bus ([`crate::bus_wrench`]).
 //! Outputs depend on no input, so the disturbance never closes an algebraic loop.
 //!
 //! Timing: doStep accepts any h > 0 (`can_handle_variable_communication_step_size`). The
@@ -9,6 +10,7 @@
 //! ([`crate::disturbance`], "Step rule"). A step whose end lies beyond 2⁵³ samples of the start
 //! is refused (nothing changes).
 
+use crate::bus_wrench::BusWrench;
 use crate::disturbance::{OUTPUT_NAMES, OUTPUT_UNITS};
 use crate::params::{ParamKind, PARAMETERS};
 use crate::{Disturbance, DisturbanceParams};
@@ -28,11 +30,14 @@ enum Handle {
 pub struct Vars {
     params: Vec<Handle>,
     outputs: [Real; 24],
+    /// `bus_fx … bus_tz` ([`crate::bus_wrench`]), declared after the parameters.
+    bus_wrench: [Real; 6],
 }
 
 pub struct SpacecraftDisturbance {
     vars: Vars,
     core: Disturbance,
+    bus_wrench: BusWrench,
     /// The instance's time (the analytic sources are evaluated exactly there).
     t: f64,
 }
@@ -103,7 +108,12 @@ impl Model for SpacecraftDisturbance {
                 }
             })
             .collect();
-        Vars { params, outputs }
+        let bus_wrench = crate::bus_wrench::declare(t);
+        Vars {
+            params,
+            outputs,
+            bus_wrench,
+        }
     }
 
     fn initialize(vars: &Vars, v: &Values, t0: f64, _log: &mut Logger) -> Result<Self, ModelError> {
@@ -120,6 +130,7 @@ impl Model for SpacecraftDisturbance {
         let core = Disturbance::new(&p, t0).map_err(|e| ModelError::new(e.to_string()))?;
         Ok(Self {
             vars: vars.clone(),
+            bus_wrench: BusWrench::new(&p, &core),
             core,
             t: t0,
         })
@@ -130,6 +141,8 @@ impl Model for SpacecraftDisturbance {
         for (h, x) in self.vars.outputs.iter().zip(o) {
             v[*h] = x;
         }
+        let w = self.bus_wrench.at(self.t, &self.core.state().flutter);
+        v.set_six(&self.vars.bus_wrench, &w);
     }
 
     fn do_step(

@@ -33,6 +33,7 @@
 )]
 
 pub mod bus;
+pub mod bus_wrench;
 pub mod disturbance;
 pub mod flutter;
 pub mod fmu;
