@@ -37,7 +37,6 @@ pub mod bus_wrench;
 pub mod disturbance;
 pub mod flutter;
 pub mod fmu;
-pub mod linalg;
 pub mod params;
 pub mod random;
 pub mod reaction_wheel;

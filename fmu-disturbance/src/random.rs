@@ -39,14 +39,25 @@
 //! Reproducibility: one xoshiro256** stream ([`crate::rng`]) seeded from `random_seed` gives six
 //! normals per sample (three polar pairs, in DOF order x y z rx ry rz, drawn whether or not a DOF
 //! is active), so the same seed gives the same output bit for bit and enabling one DOF does not
-//! alter another.
+//! alter another. The filter matrices come from nalgebra at construction — `Φ`, `Γ` from its
+//! matrix exponential (Padé approximant with scaling and squaring), the stationary factor from
+//! its Cholesky decomposition — which use IEEE basic arithmetic and `sqrt`; the platform's `libm`
+//! enters only through the exponential's choice of Padé degree and scaling power (`powf`/`log2`
+//! of a matrix norm compared with fixed thresholds). The sample loop is products and sums only.
+//! `tests/golden.rs` pins the output bits.
 
-use crate::linalg::{self, Mat};
 use crate::params::{DisturbanceParams, MICRO_G};
 use crate::rng::Xoshiro256;
+use nalgebra::linalg::Cholesky;
+use nalgebra::{SMatrix, SVector};
 
 /// Number of filter states per DOF.
 pub const NX: usize = 8;
+
+/// A filter matrix (`NX × NX`, on the stack).
+pub type Mat = SMatrix<f64, NX, NX>;
+/// A filter column (input `B`, `Γ`) or output row (`C`, `C A`, `C A²`) as a column vector.
+pub type Vector = SVector<f64, NX>;
 
 /// Salt mixed into `random_seed`.
 const NOISE_SALT: u64 = 0x4252_4F41_4442_4E44; // "BROADBND"
@@ -64,56 +75,56 @@ pub struct RandomState {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RandomSource {
     /// Discrete transition matrix Φ.
-    pub phi: Mat<NX>,
+    pub phi: Mat,
     /// Discrete input vector Γ (per unit noise).
-    pub gamma: [f64; NX],
-    /// Output rows: position, velocity, acceleration.
-    pub c_pos: [f64; NX],
+    pub gamma: Vector,
+    /// Position row `C`.
+    pub c_pos: Vector,
     /// Velocity row `C A`.
-    pub c_vel: [f64; NX],
+    pub c_vel: Vector,
     /// Acceleration row `C A²`.
-    pub c_acc: [f64; NX],
+    pub c_acc: Vector,
     /// Standard deviation σ of the discrete noise per DOF (SI).
     pub sigma: [f64; 6],
     /// Lower factor of the stationary covariance for unit σ.
-    stationary_factor: Mat<NX>,
+    stationary_factor: Mat,
     seed: u64,
     stationary_start: bool,
     active: bool,
 }
 
 /// Continuous-time filter `(A, B, C_p)` with corners `f_lo`, `f_hi` in Hz.
-pub fn continuous_filter(f_lo: f64, f_hi: f64) -> (Mat<NX>, [f64; NX], [f64; NX]) {
+pub fn continuous_filter(f_lo: f64, f_hi: f64) -> (Mat, Vector, Vector) {
     let two_pi = 2.0 * std::f64::consts::PI;
     let wl = two_pi * f_lo;
     let wh = two_pi * f_hi;
     let sqrt2 = 2.0_f64.sqrt();
     let a1 = (2.0 - sqrt2).sqrt(); // 2 sin(π/8)
     let a2 = (2.0 + sqrt2).sqrt(); // 2 cos(π/8)
-    let mut a = linalg::zeros::<NX>();
+    let mut a = Mat::zeros();
     // Section 1: LP(ω_h, a1), input w.   s0' = ω_h s1,  s1' = ω_h (w − s0 − a1 s1)
-    a[0][1] = wh;
-    a[1][0] = -wh;
-    a[1][1] = -wh * a1;
+    a[(0, 1)] = wh;
+    a[(1, 0)] = -wh;
+    a[(1, 1)] = -wh * a1;
     // Section 2: LP(ω_h, a2), input s0.
-    a[2][3] = wh;
-    a[3][2] = -wh;
-    a[3][3] = -wh * a2;
-    a[3][0] = wh;
+    a[(2, 3)] = wh;
+    a[(3, 2)] = -wh;
+    a[(3, 3)] = -wh * a2;
+    a[(3, 0)] = wh;
     // Section 3: ω_l²/Q(ω_l, a1), input s2 (the low-passed noise).
-    a[4][5] = wl;
-    a[5][4] = -wl;
-    a[5][5] = -wl * a1;
-    a[5][2] = wl;
+    a[(4, 5)] = wl;
+    a[(5, 4)] = -wl;
+    a[(5, 5)] = -wl * a1;
+    a[(5, 2)] = wl;
     // Section 4: ω_l²/Q(ω_l, a2), input s4; output r = s6.
-    a[6][7] = wl;
-    a[7][6] = -wl;
-    a[7][7] = -wl * a2;
-    a[7][4] = wl;
-    let mut b = [0.0; NX];
+    a[(6, 7)] = wl;
+    a[(7, 6)] = -wl;
+    a[(7, 7)] = -wl * a2;
+    a[(7, 4)] = wl;
+    let mut b = Vector::zeros();
     b[1] = wh;
     // p = r̈/ω_l⁴ = ω_l s7'/ω_l⁴ = (s4 − s6 − a2 s7)/ω_l².
-    let mut c = [0.0; NX];
+    let mut c = Vector::zeros();
     let inv = 1.0 / (wl * wl);
     c[4] = inv;
     c[6] = -inv;
@@ -122,53 +133,47 @@ pub fn continuous_filter(f_lo: f64, f_hi: f64) -> (Mat<NX>, [f64; NX], [f64; NX]
 }
 
 /// Exact zero-order-hold discretisation `(Φ, Γ)` of `(A, B)` over `dt`.
-pub fn discretize(a: &Mat<NX>, b: &[f64; NX], dt: f64) -> (Mat<NX>, [f64; NX]) {
+pub fn discretize(a: &Mat, b: &Vector, dt: f64) -> (Mat, Vector) {
     // exp([[A, B], [0, 0]] dt) = [[Φ, Γ], [0, 1]].
-    let mut m = linalg::zeros::<{ NX + 1 }>();
-    for i in 0..NX {
-        for j in 0..NX {
-            m[i][j] = a[i][j] * dt;
-        }
-        m[i][NX] = b[i] * dt;
-    }
-    let e = linalg::expm(&m);
-    let mut phi = linalg::zeros::<NX>();
-    let mut gamma = [0.0; NX];
-    for i in 0..NX {
-        phi[i].copy_from_slice(&e[i][..NX]);
-        gamma[i] = e[i][NX];
-    }
-    (phi, gamma)
+    let mut m = SMatrix::<f64, { NX + 1 }, { NX + 1 }>::zeros();
+    m.fixed_view_mut::<NX, NX>(0, 0).copy_from(&(a * dt));
+    m.fixed_view_mut::<NX, 1>(0, NX).copy_from(&(b * dt));
+    let e = m.exp();
+    (
+        e.fixed_view::<NX, NX>(0, 0).into_owned(),
+        e.fixed_view::<NX, 1>(0, NX).into_owned(),
+    )
 }
 
 /// Stationary covariance `P = Σₖ Φᵏ Γ Γᵀ Φᵏᵀ` of `x_{k+1} = Φ x_k + Γ w_k`, unit-variance `w`, by
 /// the doubling algorithm (`P ← P + Φ P Φᵀ`, `Φ ← Φ²`: after n rounds 2ⁿ terms).
-pub fn stationary_covariance(phi: &Mat<NX>, gamma: &[f64; NX]) -> Mat<NX> {
-    let mut p = linalg::zeros::<NX>();
-    for i in 0..NX {
-        for j in 0..NX {
-            p[i][j] = gamma[i] * gamma[j];
-        }
-    }
+pub fn stationary_covariance(phi: &Mat, gamma: &Vector) -> Mat {
+    let mut p = gamma * gamma.transpose();
     let mut f = *phi;
     for _ in 0..80 {
-        let fp = linalg::mul(&f, &p);
-        let fpf = linalg::mul(&fp, &linalg::transpose(&f));
-        p = linalg::add(&p, &fpf);
-        f = linalg::mul(&f, &f);
-        if linalg::norm_inf(&f) < 1e-30 {
+        p += f * p * f.transpose();
+        f = f * f;
+        if f.norm() < 1e-30 {
             break;
         }
     }
     // Symmetrise against round-off.
-    for i in 0..NX {
-        for j in 0..i {
-            let s = 0.5 * (p[i][j] + p[j][i]);
-            p[i][j] = s;
-            p[j][i] = s;
+    (p + p.transpose()) * 0.5
+}
+
+/// A factor `L` with `L·Lᵀ = P` of the stationary covariance: its Cholesky factor. The scaled
+/// realisation keeps `P` positive definite in floating point over the valid parameter range
+/// (test `stationary_factor_is_cholesky_and_reconstructs`, band edges 1e-9 Hz to `fs/4`), so
+/// the fallback — the symmetric square root `V·√max(Λ, 0)`, for a `P` that round-off left only
+/// semi-definite — is a safeguard.
+pub fn psd_factor(p: &Mat) -> Mat {
+    match Cholesky::new(*p) {
+        Some(c) => c.unpack(),
+        None => {
+            let e = p.symmetric_eigen();
+            e.eigenvectors * Mat::from_diagonal(&e.eigenvalues.map(|l| l.max(0.0).sqrt()))
         }
     }
-    p
 }
 
 impl RandomSource {
@@ -179,18 +184,18 @@ impl RandomSource {
         let (phi, gamma, c_pos, c_vel, c_acc, stationary_factor) = if active {
             let (a, b, c) = continuous_filter(p.random_f_low, p.random_f_high);
             let (phi, gamma) = discretize(&a, &b, t);
-            let c_vel = linalg::vec_mul(&c, &a);
-            let c_acc = linalg::vec_mul(&c_vel, &a);
+            let c_vel = a.tr_mul(&c);
+            let c_acc = a.tr_mul(&c_vel);
             let cov = stationary_covariance(&phi, &gamma);
-            (phi, gamma, c, c_vel, c_acc, linalg::cholesky_psd(&cov))
+            (phi, gamma, c, c_vel, c_acc, psd_factor(&cov))
         } else {
             (
-                linalg::identity::<NX>(),
-                [0.0; NX],
-                [0.0; NX],
-                [0.0; NX],
-                [0.0; NX],
-                linalg::zeros::<NX>(),
+                Mat::identity(),
+                Vector::zeros(),
+                Vector::zeros(),
+                Vector::zeros(),
+                Vector::zeros(),
+                Mat::zeros(),
             )
         };
         let fs = 1.0 / t;
@@ -238,7 +243,7 @@ impl RandomSource {
                     z[2 * pair] = a;
                     z[2 * pair + 1] = b;
                 }
-                let lz = linalg::mul_vec(&self.stationary_factor, &z);
+                let lz = self.stationary_factor * Vector::from(z);
                 for i in 0..NX {
                     xd[i] = self.sigma[dof] * lz[i];
                 }
@@ -263,11 +268,8 @@ impl RandomSource {
         st.rng = rng.s;
         for dof in 0..6 {
             let wd = self.sigma[dof] * w[dof];
-            let mut xn = linalg::mul_vec(&self.phi, &st.x[dof]);
-            for i in 0..NX {
-                xn[i] += self.gamma[i] * wd;
-            }
-            st.x[dof] = xn;
+            let xn = self.phi * Vector::from(st.x[dof]) + self.gamma * wd;
+            st.x[dof] = xn.into();
         }
     }
 
@@ -284,10 +286,10 @@ impl RandomSource {
             return;
         }
         for dof in 0..6 {
-            let x = &st.x[dof];
-            pos[dof] += linalg::dot(&self.c_pos, x);
-            vel[dof] += linalg::dot(&self.c_vel, x);
-            acc[dof] += linalg::dot(&self.c_acc, x);
+            let x = Vector::from(st.x[dof]);
+            pos[dof] += self.c_pos.dot(&x);
+            vel[dof] += self.c_vel.dot(&x);
+            acc[dof] += self.c_acc.dot(&x);
         }
     }
 
@@ -304,13 +306,9 @@ impl RandomSource {
     /// Structural identities of the realisation: `(CB, CAB, CA²B)` (all exactly zero).
     pub fn feedthrough_check(p: &DisturbanceParams) -> (f64, f64, f64) {
         let (a, b, c) = continuous_filter(p.random_f_low, p.random_f_high);
-        let cv = linalg::vec_mul(&c, &a);
-        let ca = linalg::vec_mul(&cv, &a);
-        (
-            linalg::dot(&c, &b),
-            linalg::dot(&cv, &b),
-            linalg::dot(&ca, &b),
-        )
+        let cv = a.tr_mul(&c);
+        let ca = a.tr_mul(&cv);
+        (c.dot(&b), cv.dot(&b), ca.dot(&b))
     }
 }
 
@@ -326,59 +324,87 @@ mod tests {
 
     #[test]
     fn filter_gain_is_the_butterworth_product() {
-        // |G(jω)| from the continuous state-space: G = s² H, H = C (sI − A)⁻¹ B. Evaluate by
-        // complex Gaussian elimination at a few frequencies.
+        // |G(jω)| from the continuous state-space: G = s² H, H = C (sI − A)⁻¹ B, solved by a
+        // complex LU at a few frequencies.
+        use nalgebra::Complex;
         let (f_lo, f_hi) = (2.0, 300.0);
         let (a, b, c) = continuous_filter(f_lo, f_hi);
         for &f in &[0.5, 2.0, 5.0, 20.0, 100.0, 300.0, 900.0] {
             let w = 2.0 * std::f64::consts::PI * f;
-            // Solve (jωI − A) z = B in complex arithmetic: z = zr + j zi.
-            let n = NX;
-            let mut m = vec![vec![(0.0f64, 0.0f64); n + 1]; n];
-            for i in 0..n {
-                for j in 0..n {
-                    m[i][j] = (-a[i][j], if i == j { w } else { 0.0 });
-                }
-                m[i][n] = (b[i], 0.0);
-            }
-            let cdiv = |x: (f64, f64), y: (f64, f64)| {
-                let d = y.0 * y.0 + y.1 * y.1;
-                ((x.0 * y.0 + x.1 * y.1) / d, (x.1 * y.0 - x.0 * y.1) / d)
-            };
-            let cmul =
-                |x: (f64, f64), y: (f64, f64)| (x.0 * y.0 - x.1 * y.1, x.0 * y.1 + x.1 * y.0);
-            for k in 0..n {
-                let piv = (k..n)
-                    .max_by(|&i, &j| {
-                        let ni = m[i][k].0.hypot(m[i][k].1);
-                        let nj = m[j][k].0.hypot(m[j][k].1);
-                        ni.partial_cmp(&nj).unwrap()
-                    })
-                    .unwrap();
-                m.swap(k, piv);
-                for i in k + 1..n {
-                    let fct = cdiv(m[i][k], m[k][k]);
-                    for j in k..=n {
-                        let t = cmul(fct, m[k][j]);
-                        m[i][j] = (m[i][j].0 - t.0, m[i][j].1 - t.1);
-                    }
-                }
-            }
-            let mut z = vec![(0.0, 0.0); n];
-            for i in (0..n).rev() {
-                let mut s = m[i][n];
-                for j in i + 1..n {
-                    let t = cmul(m[i][j], z[j]);
-                    s = (s.0 - t.0, s.1 - t.1);
-                }
-                z[i] = cdiv(s, m[i][i]);
-            }
-            let h = (0..n).fold((0.0, 0.0), |acc, i| {
-                (acc.0 + c[i] * z[i].0, acc.1 + c[i] * z[i].1)
+            let m = SMatrix::<Complex<f64>, NX, NX>::from_fn(|i, j| {
+                Complex::new(-a[(i, j)], if i == j { w } else { 0.0 })
             });
-            let g2 = (h.0 * h.0 + h.1 * h.1) * w.powi(4);
+            let z = m.lu().solve(&b.map(|x| Complex::new(x, 0.0))).unwrap();
+            let h = c.map(|x| Complex::new(x, 0.0)).dot(&z);
+            let g2 = h.norm_sqr() * w.powi(4);
             let expect = butterworth4_gain2(f / f_hi) * butterworth4_gain2(f_lo / f);
             assert!((g2 / expect - 1.0).abs() < 1e-9, "f={f}: {g2} vs {expect}");
+        }
+    }
+
+    /// (T, f_lo, f_hi) over the valid range: band edges from 1e-9 Hz to fs/4, wide and narrow.
+    fn parameter_grid() -> Vec<(f64, f64, f64)> {
+        let mut v = Vec::new();
+        for t in [1e-7, 1e-4, 1e-2, 1.0] {
+            let fs4 = 0.25 / t;
+            for (lo, hi) in [
+                (1e-9, fs4),
+                (1e-9, 1.000001e-9),
+                (1e-3, 0.01 * fs4),
+                (1.0, 1.00001),
+                (0.96 * fs4, fs4),
+            ] {
+                if hi <= fs4 {
+                    v.push((t, lo, hi));
+                }
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn stationary_factor_is_cholesky_and_reconstructs() {
+        for (t, lo, hi) in parameter_grid() {
+            let (a, b, _) = continuous_filter(lo, hi);
+            let (phi, gamma) = discretize(&a, &b, t);
+            let p = stationary_covariance(&phi, &gamma);
+            assert!(
+                Cholesky::new(p).is_some(),
+                "T={t} band {lo}..{hi}: P not definite"
+            );
+            let l = psd_factor(&p);
+            let err = (l * l.transpose() - p).amax() / p.amax();
+            assert!(
+                err < 1e-14,
+                "T={t} band {lo}..{hi}: |LLᵀ − P| = {err:e}·|P|"
+            );
+            // P is the fixed point of P = Φ P Φᵀ + Γ Γᵀ.
+            let fixed = (phi * p * phi.transpose() + gamma * gamma.transpose() - p).amax();
+            assert!(fixed < 1e-12 * p.amax(), "T={t} band {lo}..{hi}: {fixed:e}");
+        }
+    }
+
+    #[test]
+    fn semidefinite_covariance_still_factors() {
+        // Rank 2 in 8 dimensions: Cholesky fails or meets round-off pivots; either way L·Lᵀ = P.
+        let v = Vector::from_fn(|i, _| 1.0 + i as f64);
+        let w = Vector::from_fn(|i, _| (i as f64 * 0.7).cos());
+        let p = v * v.transpose() + w * w.transpose() * 1e-3;
+        let l = psd_factor(&p);
+        let err = (l * l.transpose() - p).amax() / p.amax();
+        assert!(err < 1e-12, "{err:e}");
+    }
+
+    #[test]
+    fn discretisation_is_a_semigroup() {
+        // Φ(2T) = Φ(T)², Γ(2T) = Φ(T)Γ(T) + Γ(T): the exponential is consistent across steps.
+        for (t, lo, hi) in parameter_grid() {
+            let (a, b, _) = continuous_filter(lo, hi);
+            let (p1, g1) = discretize(&a, &b, t);
+            let (p2, g2) = discretize(&a, &b, 2.0 * t);
+            assert!((p1 * p1 - p2).amax() < 1e-13, "T={t} band {lo}..{hi}");
+            let eg = (p1 * g1 + g1 - g2).amax() / g2.amax();
+            assert!(eg < 1e-12, "T={t} band {lo}..{hi}: {eg:e}");
         }
     }
 

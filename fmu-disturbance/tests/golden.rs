@@ -1,5 +1,6 @@
 //! Golden values: the broadband random source is built from IEEE basic operations and `sqrt`
-//! only (own RNG, own logarithm, own matrix exponential), so its output bits are pinned here and
+//! (own RNG and logarithm; nalgebra's matrix exponential and Cholesky at construction, whose only
+//! `libm` calls choose the Padé degree and scaling power), so its output bits are pinned here and
 //! must be the same on every platform and build. (The analytic sources and the flutter modes use
 //! the platform's `sin`/`cos`/`exp` and are bit-reproducible per platform.)
 
@@ -52,4 +53,4 @@ fn random_source_output_is_pinned() {
 }
 
 const GAUSSIAN_HASH: u64 = 0xde14_6f0c_d41a_b8d9;
-const RANDOM_HASH: u64 = 0x4ba0_62c1_868f_ca7b;
+const RANDOM_HASH: u64 = 0xc78a_44f4_f322_cf5d;
