@@ -201,10 +201,15 @@ def main(argv: Optional[List[str]] = None) -> int:
             if ns.scheduler and (ns.workers or ns.serial):
                 raise CosimError("", "--scheduler", "give --scheduler, --workers or --serial, "
                                  "not several (the scheduler's workers run the sweep)")
-            s = run_sweep(ns.spec, ns.out, scheduler=ns.scheduler, workers=ns.workers,
-                          serial=ns.serial, keep_results=ns.keep_results,
-                          retry_failed=ns.retry_failed, progress=not ns.no_progress,
-                          plots=not ns.no_plots)
+            try:
+                s = run_sweep(ns.spec, ns.out, scheduler=ns.scheduler, workers=ns.workers,
+                              serial=ns.serial, keep_results=ns.keep_results,
+                              retry_failed=ns.retry_failed, progress=not ns.no_progress,
+                              plots=not ns.no_plots)
+            except KeyboardInterrupt:
+                print(f"maglev_cosim: sweep interrupted; the finished runs are in {ns.out}: "
+                      "run the same command again to resume", file=sys.stderr)
+                return 130
             print(s.text(), file=sys.stderr)
             for pth in [s.results, *s.outputs]:
                 print(pth)

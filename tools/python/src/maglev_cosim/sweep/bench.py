@@ -12,6 +12,7 @@ Per run (means over the runs):
 * metrics — the maglev-metrics process (start, CSV read, metrics);
 * dask — workers × wall / runs − task: what a worker slot spends per run beyond the task
   (scheduling, transfer, and on a shared machine, waiting for a core).
+Then Dask's own cost per task, measured apart: no-op tasks through a LocalCluster.
 """
 
 from __future__ import annotations
@@ -39,6 +40,23 @@ def _start_cost(tools: engine.Tools, s: specmod.Spec, rounds: int = 5) -> float:
                             str(Path(d) / "one.csv")], capture_output=True, check=True)
             times.append(time.perf_counter() - t0)
     return statistics.median(times)
+
+
+def _noop(x):
+    return x
+
+
+def _dask_round_trip(workers: int, tasks: int = 400) -> float:
+    """Seconds per task of `tasks` no-op tasks through a LocalCluster of `workers` processes:
+    Dask's own scheduling and transfer cost, without any simulation."""
+    from distributed import Client, LocalCluster, wait
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        wait(client.map(_noop, range(20), pure=False))  # warm the workers up
+        t0 = time.perf_counter()
+        futs = client.map(_noop, range(tasks), pure=False)
+        wait(futs)
+        return (time.perf_counter() - t0) / tasks
 
 
 def _means(out: Path) -> Dict[str, float]:
@@ -75,6 +93,10 @@ def bench(spec_path: Path, workers: List[int]) -> List[str]:
                          f"{m['sim_s'] * 1e3:>8.0f}{m['metrics_s'] * 1e3:>10.0f}"
                          f"{dask_ms:>9.0f}" + ("" if m["ok"] == summ.executed
                                                 else f"  ({summ.executed - m['ok']} failed)"))
+    lines.append("")
+    for n in workers:
+        lines.append(f"Dask alone, {n} worker{'s' if n > 1 else ''}: "
+                     f"{_dask_round_trip(n) * 1e3:.2f} ms per no-op task (400 tasks)")
     return lines
 
 

@@ -101,7 +101,7 @@ def _plant_base(spec: specmod.Spec) -> Dict[str, Dict[str, float]]:
     if not comps:
         return {}
     from .. import ssp
-    d = ssp.load(spec.system_path)
+    d = ssp.load(spec.system_path, spec.resources)
     try:
         geo = set(specmod.plant_geometry_names())
         out: Dict[str, Dict[str, float]] = {c: {} for c in comps}
@@ -118,13 +118,16 @@ def plan(spec: specmod.Spec, tools: Tools, out: Path, keep: bool) -> Plan:
     signals = _signals(tools, spec)
     base_plant = _plant_base(spec)
     experiment = {"start_time": spec.start_time, "stop_time": spec.stop_time, "step": spec.step,
-                  "algorithm": spec.algorithm, "output_interval": spec.output_interval}
+                  "algorithm": spec.algorithm, "output_interval": spec.output_interval,
+                  "resources": [str(r) for r in spec.resources]}
     common = [str(tools.cosim), "run", str(spec.system_path), "--step", repr(spec.step),
               "--stop-time", repr(spec.stop_time), "--algorithm", spec.algorithm, "--quiet"]
     if spec.start_time is not None:
         common += ["--start-time", repr(spec.start_time)]
     if spec.output_interval is not None:
         common += ["--output-interval", repr(spec.output_interval)]
+    for r in spec.resources:
+        common += ["--resources", str(r)]
     for s in signals:
         common += ["--record", s]
     metric_args = [a for m in spec.metrics for a in ("--metric", m.cli())]
@@ -188,9 +191,15 @@ def dask_client(scheduler: Optional[str], workers: Optional[int]) -> Iterator[Tu
     threaded worker processes (default: one per core)."""
     from distributed import Client, LocalCluster
     if scheduler:
-        client = Client(scheduler, timeout="30s")
         try:
-            client.wait_for_workers(1, timeout=60)
+            client = Client(scheduler, timeout="20s")
+        except (OSError, TimeoutError) as e:
+            raise CosimError("", "--scheduler", f"cannot reach the scheduler {scheduler}: {e}") from e
+        try:
+            try:
+                client.wait_for_workers(1, timeout=60)
+            except TimeoutError as e:
+                raise CosimError("", "--scheduler", f"no worker joined {scheduler} within 60 s") from e
             n = len(client.scheduler_info(n_workers=-1).get("workers", {}))
             yield client, f"{scheduler} ({n} workers)"
         finally:

@@ -83,6 +83,8 @@ class Spec:
     algorithm: str
     start_time: Optional[float]
     output_interval: Optional[float]
+    #: extra folders where the master looks up sources by file name (`--resources`)
+    resources: Tuple[Path, ...]
     #: parameter overrides of every run, in spec order
     fixed: Tuple[Tuple[str, Value], ...]
     axes: Tuple[Axis, ...]
@@ -222,6 +224,10 @@ def load(path: Union[str, Path]) -> Spec:
     output_interval = sysr.number("output_interval", positive=True)
     fixed = _fixed(path, sysr.pop("params", dict, {}))
     timeout = sysr.number("timeout", 600.0, positive=True)
+    res = sysr.pop("resources", list, [])
+    if not all(isinstance(r, str) for r in res):
+        raise sysr.err("resources", "must be a list of folder names")
+    resources = tuple(_folder(path, r, sysr) for r in res)
     sysr.done()
     pr = _Reader(path, "parameters", top.pop("parameters", dict, {}))
     combine = pr.pop("combine", str, "product")
@@ -252,8 +258,17 @@ def load(path: Union[str, Path]) -> Spec:
     return Spec(file=path.resolve(), title=title, system=system,
                 system_path=resolve_system(system, fmi, path.resolve().parent),
                 stop_time=stop_time, step=step, algorithm=algorithm, start_time=start_time,
-                output_interval=output_interval, fixed=fixed, axes=axes, combine=combine,
+                output_interval=output_interval, resources=resources, fixed=fixed, axes=axes, combine=combine,
                 metrics=metrics, timeout=timeout, retries=retries)
+
+
+def _folder(spec_file: Path, name: str, r: "_Reader") -> Path:
+    """A folder named in the spec: relative to the spec's folder, else to the current one."""
+    p = Path(name)
+    for c in ([p] if p.is_absolute() else [spec_file.resolve().parent / p, Path.cwd() / p]):
+        if c.is_dir():
+            return c.resolve()
+    raise r.err("resources", f"'{name}' is not a folder (beside the spec or here)")
 
 
 def _check_name(file: Path, where: str, name) -> str:
