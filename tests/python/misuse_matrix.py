@@ -1,0 +1,531 @@
+"""The generated misuse matrix: every C function an FMU exports, called in every state of the
+standard's state machine, with a null instance, null pointers, wrong values and valid
+arguments, straight through ctypes.
+
+The cases come from the FMU itself: `fmu_export_api` returns the export layer's function list
+(name, argument shape, value type, allowed states), the list the layer's own call guard
+enforces. A function added to the layer is therefore covered by construction, and
+`exported_names` (the library's dynamic symbols) must equal the list.
+
+For every case the expectation is the standard's: a call in a state the function is not
+allowed in, with a null pointer or with a wrong value returns fmiError, logs an Error message
+that names the function, and changes nothing (the serialized FMU state before and after is
+byte-identical); a valid call in an allowed state returns fmiOK (fmi2Discard for the fmi2Get*Status
+queries that have no status to report). No case may abort the process.
+"""
+
+from __future__ import annotations
+
+import ctypes as C
+import struct
+import subprocess
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from fmpy import extract, read_model_description
+
+OK, WARNING, DISCARD, ERROR, FATAL = range(5)
+# Mode codes of the layer (bit i of `allowed`).
+STATES = ("Instantiated", "Initialization", "Step", "Terminated", "Error")
+INSTANTIATED, INITIALIZATION, STEP, TERMINATED, ERROR_STATE = range(5)
+# Shape codes of fmu_export::api::Shape.
+(NO_INSTANCE, INSTANTIATE, FREE_INSTANCE, INSTANCE_ONLY, DEBUG_LOGGING, EXPERIMENT, GET_VALUES,
+ SET_VALUES, DO_STEP, GET_STATE, SET_STATE, FREE_STATE, SERIALIZED_SIZE, SERIALIZE, DESERIALIZE,
+ STATUS, NUMBER_OF_DEPENDENCIES, DEPENDENCIES, UNSUPPORTED) = range(19)
+# ValueKind codes.
+K_NONE, K_REAL, K_INTEGER, K_BOOLEAN, K_STRING, K_ABSENT = range(6)
+KINDS = ("null instance", "null pointer", "wrong value", "valid")
+
+
+class ApiEntry(C.Structure):
+    _fields_ = [("name", C.c_char_p), ("fmi", C.c_uint32), ("shape", C.c_uint32),
+                ("kind", C.c_uint32), ("allowed", C.c_uint32)]
+
+
+@dataclass
+class Function:
+    name: str
+    fmi: int
+    shape: int
+    kind: int
+    allowed: int
+
+    def allows(self, state: int) -> bool:
+        return bool(self.allowed >> state & 1)
+
+
+def api_list(lib) -> list[Function]:
+    f = lib.fmu_export_api
+    f.restype = C.POINTER(ApiEntry)
+    f.argtypes = [C.POINTER(C.c_size_t)]
+    n = C.c_size_t()
+    p = f(C.byref(n))
+    return [Function(p[i].name.decode(), p[i].fmi, p[i].shape, p[i].kind, p[i].allowed)
+            for i in range(n.value)]
+
+
+def exported_names(so: Path) -> set[str]:
+    """fmi2*/fmi3* functions in the library's dynamic symbol table (binutils nm)."""
+    out = subprocess.run(["nm", "-D", "--defined-only", str(so)], capture_output=True, text=True,
+                         check=True).stdout
+    names = {line.split()[-1] for line in out.splitlines() if line.split()}
+    return {n for n in names if n.startswith(("fmi2", "fmi3"))}
+
+
+FMI2_LOGGER = C.CFUNCTYPE(None, C.c_void_p, C.c_char_p, C.c_int, C.c_char_p, C.c_char_p,
+                          C.c_char_p)
+FMI3_LOGGER = C.CFUNCTYPE(None, C.c_void_p, C.c_int, C.c_char_p, C.c_char_p)
+
+
+class Fmi2Callbacks(C.Structure):
+    _fields_ = [("logger", FMI2_LOGGER), ("allocate", C.c_void_p), ("free", C.c_void_p),
+                ("step_finished", C.c_void_p), ("env", C.c_void_p)]
+
+
+def fn(lib, name, restype, *argtypes):
+    f = getattr(lib, name)
+    f.restype = restype
+    f.argtypes = list(argtypes)
+    return f
+
+
+P = C.c_void_p
+PP = C.POINTER(C.c_void_p)
+SZ = C.c_size_t
+U32P = C.POINTER(C.c_uint32)
+
+
+@dataclass
+class Target:
+    """One FMU's library with what the cases need from its model description."""
+    path: Path
+    fmi: int
+    lib: object
+    so: Path
+    token: bytes
+    h: float
+    # (value reference, causality, start) of a variable per value kind, by role.
+    vrs: dict = field(default_factory=dict)
+    output_vr: int = 0
+    messages: list = field(default_factory=list)
+
+    @classmethod
+    def open(cls, fmu: Path) -> "Target":
+        md = read_model_description(str(fmu))
+        d = Path(extract(str(fmu)))
+        so = next(d / "binaries" / p / f"{md.coSimulation.modelIdentifier}.so"
+                  for p in ("linux64", "x86_64-linux")
+                  if (d / "binaries" / p / f"{md.coSimulation.modelIdentifier}.so").is_file())
+        lib = C.CDLL(str(so))
+        fmi = 3 if md.fmiVersion.startswith("3") else 2
+        h = md.defaultExperiment.stepSize if md.defaultExperiment else None
+        t = cls(fmu, fmi, lib, so, md.guid.encode(), float(h or 1e-3))
+        kinds = {"Real": K_REAL, "Float64": K_REAL, "Integer": K_INTEGER, "Int32": K_INTEGER,
+                 "Boolean": K_BOOLEAN, "String": K_STRING}
+        for v in md.modelVariables:
+            k = kinds.get(v.type)
+            if k is None:
+                continue
+            if v.causality == "output" and t.output_vr == 0:
+                t.output_vr = v.valueReference
+            role = "input" if v.causality == "input" else (
+                "tunable" if v.causality == "parameter" and v.variability == "tunable" else
+                "parameter" if v.causality == "parameter" else "read")
+            t.vrs.setdefault((k, role), (v.valueReference, v.start))
+            t.vrs.setdefault((k, "read"), (v.valueReference, v.start))
+        t._bind()
+        return t
+
+    def _bind(self):
+        L = self.lib
+        if self.fmi == 2:
+            self.logger = FMI2_LOGGER(
+                lambda env, inst, status, cat, fmt, msg: self.messages.append(
+                    (status, (msg or b"").decode(errors="replace"))))
+            self.callbacks = Fmi2Callbacks(self.logger, None, None, None, None)
+            self.instantiate_fn = fn(L, "fmi2Instantiate", P, C.c_char_p, C.c_int, C.c_char_p,
+                                     C.c_char_p, C.POINTER(Fmi2Callbacks), C.c_int, C.c_int)
+        else:
+            self.logger = FMI3_LOGGER(
+                lambda env, status, cat, msg: self.messages.append(
+                    (status, (msg or b"").decode(errors="replace"))))
+            self.instantiate_fn = fn(L, "fmi3InstantiateCoSimulation", P, C.c_char_p,
+                                     C.c_char_p, C.c_char_p, C.c_bool, C.c_bool, C.c_bool,
+                                     C.c_bool, U32P, SZ, P, FMI3_LOGGER, P)
+        v = self.fmi
+        self.free_fn = fn(L, f"fmi{v}FreeInstance", None, P)
+        st = "FMUstate" if v == 2 else "FMUState"
+        self.get_state = fn(L, f"fmi{v}Get{st}", C.c_int, P, PP)
+        self.set_state = fn(L, f"fmi{v}Set{st}", C.c_int, P, P)
+        self.free_state = fn(L, f"fmi{v}Free{st}", C.c_int, P, PP)
+        self.ser_size = fn(L, f"fmi{v}Serialized{st}Size", C.c_int, P, P, C.POINTER(SZ))
+        self.ser = fn(L, f"fmi{v}Serialize{st}", C.c_int, P, P, C.c_char_p, SZ)
+        de = "DeSerializeFMUstate" if v == 2 else "DeserializeFMUState"
+        self.deser = fn(L, f"fmi{v}{de}", C.c_int, P, C.c_char_p, SZ, PP)
+        self.exit_init = fn(L, f"fmi{v}ExitInitializationMode", C.c_int, P)
+        self.terminate = fn(L, f"fmi{v}Terminate", C.c_int, P)
+        if v == 2:
+            self.setup = fn(L, "fmi2SetupExperiment", C.c_int, P, C.c_int, C.c_double,
+                            C.c_double, C.c_int, C.c_double)
+            self.enter_init2 = fn(L, "fmi2EnterInitializationMode", C.c_int, P)
+            self.do_step = fn(L, "fmi2DoStep", C.c_int, P, C.c_double, C.c_double, C.c_int)
+        else:
+            self.enter_init3 = fn(L, "fmi3EnterInitializationMode", C.c_int, P, C.c_bool,
+                                  C.c_double, C.c_double, C.c_bool, C.c_double)
+            self.do_step = fn(L, "fmi3DoStep", C.c_int, P, C.c_double, C.c_double, C.c_bool,
+                              C.POINTER(C.c_bool), C.POINTER(C.c_bool), C.POINTER(C.c_bool),
+                              C.POINTER(C.c_double))
+
+    # ------------------------------------------------------------------ instances and states
+
+    def new(self) -> int:
+        if self.fmi == 2:
+            c = self.instantiate_fn(b"m", 1, self.token, None, C.byref(self.callbacks), 0, 0)
+        else:
+            c = self.instantiate_fn(b"m", self.token, None, False, False, False, False, None, 0,
+                                    None, self.logger, None)
+        assert c, f"{self.path}: instantiation failed: {self.messages[-3:]}"
+        return c
+
+    def step(self, c, t: float) -> int:
+        if self.fmi == 2:
+            return self.do_step(c, t, self.step_size(), 1)
+        b, e, r, last = C.c_bool(), C.c_bool(), C.c_bool(), C.c_double()
+        return self.do_step(c, t, self.step_size(), True, C.byref(b), C.byref(e), C.byref(r),
+                            C.byref(last))
+
+    def step_size(self) -> float:
+        return self.h
+
+    def in_state(self, state: int) -> int:
+        """A fresh instance in `state` (Error: a state saved in Step Mode with its mode code
+        set to Error, restored; the layer's own serialization format)."""
+        c = self.new()
+        if state == INSTANTIATED:
+            return c
+        if self.fmi == 2:
+            assert self.setup(c, 0, 0.0, 0.0, 0, 0.0) == OK
+            assert self.enter_init2(c) == OK
+        else:
+            assert self.enter_init3(c, False, 0.0, 0.0, False, 0.0) == OK
+        if state == INITIALIZATION:
+            return c
+        assert self.exit_init(c) == OK, self.messages[-2:]
+        if state == STEP:
+            return c
+        assert self.step(c, 0.0) == OK, self.messages[-2:]
+        if state == TERMINATED:
+            assert self.terminate(c) == OK
+            return c
+        data = bytearray(self.serialized(c))
+        # marker (8 bytes), token hash (8), mode code (8, little-endian).
+        data[16:24] = struct.pack("<Q", ERROR_STATE)
+        s = C.c_void_p()
+        assert self.deser(c, bytes(data), len(data), C.byref(s)) == OK, self.messages[-2:]
+        assert self.set_state(c, s) == OK
+        assert self.free_state(c, C.byref(s)) == OK
+        return c
+
+    def serialized(self, c) -> bytes:
+        """The instance's complete state (mode, time, values, model) as the layer serializes it."""
+        s = C.c_void_p()
+        assert self.get_state(c, C.byref(s)) == OK, self.messages[-2:]
+        n = SZ()
+        assert self.ser_size(c, s, C.byref(n)) == OK
+        buf = C.create_string_buffer(n.value)
+        assert self.ser(c, s, buf, n.value) == OK
+        assert self.free_state(c, C.byref(s)) == OK
+        return buf.raw
+
+
+# ---------------------------------------------------------------------------------- cases
+
+@dataclass
+class Case:
+    kind: str
+    call: object  # (instance) -> status
+    # Status of the call where it is allowed; None: the call is refused (fmiError) anyway.
+    allowed_status: int | None
+
+
+BIG_VR = 10_000_000
+
+
+def _arr(ctype, values):
+    return (ctype * max(1, len(values)))(*values)
+
+
+def _value_type(t: Target, kind: int):
+    if kind == K_REAL:
+        return C.c_double
+    if kind == K_INTEGER:
+        return C.c_int32
+    if kind == K_BOOLEAN:
+        return C.c_int if t.fmi == 2 else C.c_bool
+    if kind == K_STRING:
+        return C.c_char_p
+    return C.c_double
+
+
+def _start(kind, start):
+    if kind == K_REAL:
+        return float(start or 0.0)
+    if kind == K_INTEGER:
+        return int(start or 0)
+    if kind == K_BOOLEAN:
+        return start in (True, "true", "1", 1)
+    if kind == K_STRING:
+        return (start or "").encode()
+    return 0.0
+
+
+def _values_call(t: Target, f: Function, vrs, n, vals, null_vr=False):
+    ty = _value_type(t, f.kind)
+    args = [P, U32P, SZ, C.POINTER(ty)] + ([SZ] if t.fmi == 3 else [])
+    g = fn(t.lib, f.name, C.c_int, *args)
+    vr_arr = None if null_vr else _arr(C.c_uint32, vrs)
+    buf = _arr(ty, vals) if vals is not None else (ty * max(1, n))()
+
+    def call(c):
+        extra = [n] if t.fmi == 3 else []
+        return g(c, vr_arr, n, buf, *extra)
+    return call
+
+
+def _settable(t: Target, f: Function, state: int):
+    roles = ("input", "tunable") if state == STEP else ("parameter", "tunable", "input")
+    for r in roles:
+        if (f.kind, r) in t.vrs:
+            return t.vrs[(f.kind, r)]
+    return None
+
+
+def value_cases(t: Target, f: Function, state: int) -> list:
+    if f.kind == K_ABSENT:
+        valid = _values_call(t, f, [], 0, None)
+        wrong = _values_call(t, f, [0], 1, None)
+        null = _values_call(t, f, [0], 1, None, null_vr=True)
+        return [("null pointer", null, None), ("wrong value", wrong, None),
+                ("valid", valid, OK)]
+    if f.shape == GET_VALUES:
+        v = t.vrs.get((f.kind, "read"))
+        valid = _values_call(t, f, [v[0]], 1, None) if v else _values_call(t, f, [], 0, None)
+    else:
+        v = _settable(t, f, state)
+        valid = (_values_call(t, f, [v[0]], 1, [_start(f.kind, v[1])]) if v
+                 else _values_call(t, f, [], 0, None))
+    wrong = _values_call(t, f, [BIG_VR], 1, None if f.shape == GET_VALUES
+                         else [_start(f.kind, None)])
+    null = _values_call(t, f, [0], 1, None, null_vr=True)
+    return [("null pointer", null, None), ("wrong value", wrong, None), ("valid", valid, OK)]
+
+
+def state_cases(t: Target, f: Function) -> list:
+    """The FMU-state functions; each call makes what it needs on the instance it is given."""
+    v = t.fmi
+    if f.shape == GET_STATE:
+        g = fn(t.lib, f.name, C.c_int, P, PP)
+
+        def valid(c):
+            s = C.c_void_p()
+            r = g(c, C.byref(s))
+            t.free_state(c, C.byref(s))
+            return r
+        return [("null pointer", lambda c: g(c, None), None), ("valid", valid, OK)]
+    if f.shape == SET_STATE:
+        g = fn(t.lib, f.name, C.c_int, P, P)
+
+        def valid(c):
+            s = C.c_void_p()
+            t.get_state(c, C.byref(s))
+            r = g(c, s)
+            t.free_state(c, C.byref(s))
+            return r
+        return [("null pointer", lambda c: g(c, None), None), ("valid", valid, OK)]
+    if f.shape == FREE_STATE:
+        g = fn(t.lib, f.name, C.c_int, P, PP)
+
+        def valid(c):
+            s = C.c_void_p()
+            t.get_state(c, C.byref(s))
+            return g(c, C.byref(s))
+
+        def null(c):  # *FMUstate == NULL: the standard says the call is ignored
+            s = C.c_void_p()
+            return g(c, C.byref(s))
+        return [("null pointer", null, OK), ("valid", valid, OK)]
+    if f.shape == SERIALIZED_SIZE:
+        g = fn(t.lib, f.name, C.c_int, P, P, C.POINTER(SZ))
+
+        def with_state(c, use):
+            s = C.c_void_p()
+            t.get_state(c, C.byref(s))
+            r = use(s)
+            t.free_state(c, C.byref(s))
+            return r
+        return [("null pointer", lambda c: with_state(c, lambda s: g(c, s, None)), None),
+                ("wrong value", lambda c: g(c, None, C.byref(SZ())), None),
+                ("valid", lambda c: with_state(c, lambda s: g(c, s, C.byref(SZ()))), OK)]
+    if f.shape == SERIALIZE:
+        g = fn(t.lib, f.name, C.c_int, P, P, C.c_char_p, SZ)
+
+        def with_state(c, size, null_buf=False):
+            s = C.c_void_p()
+            t.get_state(c, C.byref(s))
+            n = SZ()
+            t.ser_size(c, s, C.byref(n))
+            buf = None if null_buf else C.create_string_buffer(max(1, n.value))
+            r = g(c, s, buf, n.value if size is None else size)
+            t.free_state(c, C.byref(s))
+            return r
+        return [("null pointer", lambda c: with_state(c, None, null_buf=True), None),
+                ("wrong value", lambda c: with_state(c, 1), None),
+                ("valid", lambda c: with_state(c, None), OK)]
+    if f.shape == DESERIALIZE:
+        g = fn(t.lib, f.name, C.c_int, P, C.c_char_p, SZ, PP)
+
+        def valid(c):
+            keeper = t.new()
+            data = t.serialized(keeper)
+            t.free_fn(keeper)
+            s = C.c_void_p()
+            r = g(c, data, len(data), C.byref(s))
+            t.free_state(c, C.byref(s))
+            return r
+        garbage = b"MSPFMUS1" + bytes(range(64))
+        return [("null pointer", lambda c: g(c, None, 64, C.byref(C.c_void_p())), None),
+                ("wrong value", lambda c: g(c, garbage, len(garbage), C.byref(C.c_void_p())),
+                 None),
+                ("valid", valid, OK)]
+    raise AssertionError(f"{f.name}: shape {f.shape}")
+
+
+def other_cases(t: Target, f: Function, state: int) -> list:
+    v = t.fmi
+    if f.shape in (INSTANCE_ONLY, UNSUPPORTED):
+        g = fn(t.lib, f.name, C.c_int, P)
+        return [("valid", g, None if f.shape == UNSUPPORTED else OK)]
+    if f.shape == DEBUG_LOGGING:
+        g = fn(t.lib, f.name, C.c_int, P, C.c_int if v == 2 else C.c_bool, SZ,
+               C.POINTER(C.c_char_p))
+        ok_cat, bad_cat = _arr(C.c_char_p, [b"logEvents"]), _arr(C.c_char_p, [b"noSuchCategory"])
+        return [("null pointer", lambda c: g(c, 1, 1, None), None),
+                ("wrong value", lambda c: g(c, 1, 1, bad_cat), None),
+                ("valid", lambda c: g(c, 1, 1, ok_cat), OK)]
+    if f.shape == EXPERIMENT:
+        g = fn(t.lib, f.name, C.c_int, P, C.c_int if v == 2 else C.c_bool, C.c_double,
+               C.c_double, C.c_int if v == 2 else C.c_bool, C.c_double)
+        return [("wrong value", lambda c: g(c, 0, 0.0, 1.0, 1, 0.5), None),
+                ("valid", lambda c: g(c, 0, 0.0, 0.0, 1, 1.0), OK)]
+    if f.shape == DO_STEP:
+        h = t.step_size()
+        if v == 2:
+            g = fn(t.lib, f.name, C.c_int, P, C.c_double, C.c_double, C.c_int)
+            return [("wrong value", lambda c: g(c, 0.0, -h, 1), None),
+                    ("valid", lambda c: g(c, 0.0, h, 1), OK)]
+        g = t.do_step
+        outs = [C.c_bool(), C.c_bool(), C.c_bool(), C.c_double()]
+        refs = [C.byref(o) for o in outs]
+        return [("wrong value", lambda c: g(c, 0.0, -h, True, *refs), None),
+                ("valid", lambda c: g(c, 0.0, h, True, *refs), OK)]
+    if f.shape == STATUS:
+        out_type = {K_REAL: C.c_double, K_BOOLEAN: C.c_int, K_STRING: C.c_char_p}.get(f.kind,
+                                                                                    C.c_int)
+        g = fn(t.lib, f.name, C.c_int, P, C.c_int, C.POINTER(out_type))
+        if f.kind in (K_REAL, K_BOOLEAN):
+            kind = 2 if f.kind == K_REAL else 3
+            return [("null pointer", lambda c: g(c, kind, None), None),
+                    ("wrong value", lambda c: g(c, 0, C.byref(out_type())), None),
+                    ("valid", lambda c: g(c, kind, C.byref(out_type())), OK)]
+        # doStep is synchronous: there is no pending status to report.
+        return [("valid", lambda c: g(c, 0, C.byref(out_type())), DISCARD)]
+    if f.shape == NUMBER_OF_DEPENDENCIES:
+        g = fn(t.lib, f.name, C.c_int, P, C.c_uint32, C.POINTER(SZ))
+        return [("null pointer", lambda c: g(c, t.output_vr, None), None),
+                ("wrong value", lambda c: g(c, BIG_VR, C.byref(SZ())), None),
+                ("valid", lambda c: g(c, t.output_vr, C.byref(SZ())), OK)]
+    if f.shape == DEPENDENCIES:
+        g = fn(t.lib, f.name, C.c_int, P, C.c_uint32, C.POINTER(SZ), U32P, C.POINTER(SZ),
+               C.POINTER(C.c_int), SZ)
+        count = fn(t.lib, "fmi3GetNumberOfVariableDependencies", C.c_int, P, C.c_uint32,
+                   C.POINTER(SZ))
+
+        def call(c, extra=0, null=False):
+            n = SZ()
+            count(c, t.output_vr, C.byref(n))
+            m = n.value + extra
+            bufs = [(SZ * max(1, m))(), (C.c_uint32 * max(1, m))(), (SZ * max(1, m))(),
+                    (C.c_int * max(1, m))()]
+            if null:
+                bufs = [None] * 4
+            return g(c, t.output_vr, *bufs, m)
+        return [("wrong value", lambda c: call(c, extra=1), None),
+                ("valid", call, OK)]
+    raise AssertionError(f"{f.name}: shape {f.shape} has no cases")
+
+
+def cases(t: Target, f: Function, state: int) -> list[Case]:
+    if f.shape in (GET_VALUES, SET_VALUES):
+        raw = value_cases(t, f, state)
+    elif f.shape in (GET_STATE, SET_STATE, FREE_STATE, SERIALIZED_SIZE, SERIALIZE, DESERIALIZE):
+        raw = state_cases(t, f)
+    else:
+        raw = other_cases(t, f, state)
+    valid = next(call for kind, call, _ in raw if kind == "valid")
+    out = [Case("null instance", valid, None)]
+    return out + [Case(k, call, st) for k, call, st in raw]
+
+
+# --------------------------------------------------------------------------------- runner
+
+@dataclass
+class Result:
+    cases: int = 0
+    failures: list = field(default_factory=list)
+
+
+def run_case(t: Target, f: Function, state: int, case: Case, res: Result):
+    c = t.in_state(state)
+    try:
+        before = t.serialized(c)
+        n_msgs = len(t.messages)
+        target = None if case.kind == "null instance" else c
+        status = case.call(target)
+        res.cases += 1
+        where = f"{f.name} in {STATES[state]} with {case.kind}"
+        expected = case.allowed_status if f.allows(state) else None
+        if expected is not None:
+            if status != expected:
+                res.failures.append(f"{where}: status {status}, expected {expected}: "
+                                    f"{t.messages[n_msgs:][-2:]}")
+            return
+        if status != ERROR:
+            res.failures.append(f"{where}: status {status}, expected Error (3)")
+            return
+        after = t.serialized(c)
+        if after != before:
+            res.failures.append(f"{where}: refused, but the instance changed")
+        if target is not None:
+            errs = [m for s, m in t.messages[n_msgs:] if s == ERROR]
+            if not any(m.startswith(f.name) for m in errs):
+                res.failures.append(f"{where}: refused without an Error message naming it "
+                                    f"({t.messages[n_msgs:]})")
+    finally:
+        t.free_fn(c)
+
+
+def run_matrix(fmu: Path) -> tuple[Target, list[Function], Result]:
+    t = Target.open(fmu)
+    funcs = api_list(t.lib)
+    res = Result()
+    keeper = t.new()  # holds the description for the whole run
+    try:
+        for f in funcs:
+            if f.fmi != t.fmi or f.shape in (NO_INSTANCE, INSTANTIATE, FREE_INSTANCE):
+                continue
+            for state in range(len(STATES)):
+                for case in cases(t, f, state):
+                    run_case(t, f, state, case, res)
+    finally:
+        t.free_fn(keeper)
+    return t, funcs, res

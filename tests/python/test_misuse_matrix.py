@@ -1,0 +1,83 @@
+"""Every exported function of every FMU, in every state, with a null instance, null pointers,
+wrong values and valid arguments: the matrix generated from the FMU's own function list
+(misuse_matrix.py). A refused call returns fmiError, logs why and changes nothing."""
+
+from __future__ import annotations
+
+import ctypes as C
+
+import pytest
+
+from conftest import all_fmus, require_fmu
+from misuse_matrix import (ERROR, INSTANTIATE, NO_INSTANCE, STATES, Target, api_list,
+                           exported_names, fn, run_matrix)
+
+IDS = dict(ids=lambda p: f"{p.parent.name}-{p.stem}")
+
+
+@pytest.mark.parametrize("fmu", all_fmus(), **IDS)
+def test_function_list_is_exactly_what_the_library_exports(fmu):
+    t = Target.open(require_fmu(fmu))
+    listed = {f.name for f in api_list(t.lib)}
+    exported = exported_names(t.so)
+    assert exported == listed, (
+        f"exported but not in fmu_export::api: {sorted(exported - listed)}; "
+        f"listed but not exported: {sorted(listed - exported)}")
+
+
+@pytest.mark.parametrize("fmu", all_fmus(), **IDS)
+def test_every_function_in_every_state_with_bad_and_good_arguments(fmu):
+    t, funcs, res = run_matrix(require_fmu(fmu))
+    mine = [f for f in funcs if f.fmi == t.fmi]
+    # Every function with an instance, in all five live states, with at least the null
+    # instance and one more kind of argument.
+    with_instance = [f for f in mine if f.shape not in (NO_INSTANCE, INSTANTIATE, 2)]
+    assert res.cases >= 2 * len(STATES) * len(with_instance), res.cases
+    print(f"{fmu.parent.name}/{fmu.name}: {res.cases} cases, {len(with_instance)} functions "
+          f"x {len(STATES)} states")
+    assert not res.failures, f"{len(res.failures)} of {res.cases} cases failed:\n" + \
+        "\n".join(res.failures[:40])
+
+
+@pytest.mark.parametrize("fmu", all_fmus(), **IDS)
+def test_instantiation_and_instance_free_functions(fmu):
+    """The functions without an instance: versions, instantiation with wrong arguments (null
+    instance or null, wrong token, other interfaces) returns NULL with a logged error, and
+    freeing NULL is harmless."""
+    t = Target.open(require_fmu(fmu))
+    v = t.fmi
+    version = fn(t.lib, f"fmi{v}GetVersion", C.c_char_p)
+    assert version() == (b"2.0" if v == 2 else b"3.0")
+    if v == 2:
+        assert fn(t.lib, "fmi2GetTypesPlatform", C.c_char_p)() == b"default"
+    t.free_fn(None)
+    n = len(t.messages)
+    if v == 2:
+        inst = t.instantiate_fn
+        assert not inst(None, 1, t.token, None, C.byref(t.callbacks), 0, 0)
+        assert not inst(b"x", 1, b"{not-the-guid}", None, C.byref(t.callbacks), 0, 0)
+        assert not inst(b"x", 0, t.token, None, C.byref(t.callbacks), 0, 0)  # Model Exchange
+        assert not inst(b"x", 1, None, None, C.byref(t.callbacks), 0, 0)
+        # Without callbacks the instance works, silently (the layer needs no allocator).
+        c = inst(b"x", 1, t.token, None, None, 0, 0)
+        assert c
+        t.free_fn(c)
+        expected_logs = 4
+    else:
+        inst = t.instantiate_fn
+        args = (None, False, False, False, False, None, 0, None, t.logger, None)
+        assert not inst(None, t.token, *args[:])
+        assert not inst(b"x", b"{not-the-token}", *args)
+        assert not inst(b"x", None, *args)
+        assert not inst(b"x", t.token, None, False, False, True, False, None, 0, None, t.logger,
+                        None)  # event mode requested
+        me = fn(t.lib, "fmi3InstantiateModelExchange", C.c_void_p, C.c_char_p, C.c_char_p,
+                C.c_char_p, C.c_bool, C.c_bool, C.c_void_p, type(t.logger))
+        assert not me(b"x", t.token, None, False, False, None, t.logger)
+        expected_logs = 5
+    errs = [m for s, m in t.messages[n:] if s == ERROR]
+    assert len(errs) == expected_logs, t.messages[n:]
+    # The library still works after all that.
+    c = t.in_state(2)
+    assert t.step(c, 0.0) == 0
+    t.free_fn(c)
