@@ -14,6 +14,19 @@ if ! command -v valgrind >/dev/null && [ "$(id -u)" = 0 ] && command -v apt-get 
     || echo "setup.sh: could not install valgrind (offline?); tools/valgrind.sh will be skipped" >&2
 fi
 
+# libtbb12 for Ecos (ecospy, which the suite runs the example systems in), from Debian when we
+# are root; already present, or unprivileged, setup goes on (the Ecos tests then say what is
+# missing).
+if ! ldconfig -p 2>/dev/null | grep -q 'libtbb\.so\.12'; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    (apt-get install -y -q libtbb12 >/dev/null 2>&1 \
+      || { apt-get update -q >/dev/null 2>&1 && apt-get install -y -q libtbb12 >/dev/null 2>&1; }) \
+      || echo "setup.sh: could not install libtbb12 (offline?); ecospy will not load" >&2
+  else
+    echo "setup.sh: libtbb12 is missing (ecospy needs it): sudo apt-get install libtbb12" >&2
+  fi
+fi
+
 if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi

@@ -68,7 +68,8 @@ def test_crosscheck_example(name, cosim_exe):
     n = max(1, int(round(STOP / h)))
     rep = crosscheck(name, ["--step", repr(h), "--stop-time", repr(n * h)], cosim=cosim_exe)
     assert rep.ok, rep.text()
-    assert len(rep.comparisons) == 3, rep.text()
+    # FMI 2.0 and 3.0 each against fmpy, 2.0 against 3.0 (and any further output checks)
+    assert len(rep.comparisons) >= 3, rep.text()
     for what, c in rep.comparisons:
         assert c.diffs and len(c.diffs) > 10, f"{what}: too few signals: {rep.text()}"
         # not a trivially agreeing all-zero run: some signal moves

@@ -64,3 +64,56 @@ def test_fmpy_reads_the_packed_example(name):
                          ids=["coupled", "chain", "chain-reversed"])
 def test_the_suites_own_systems_are_valid_ssp(text):
     schema_check(text.encode(), "SystemStructureDescription.xsd", "test system")
+
+
+def _parameter_sets(z: zipfile.ZipFile, ssd_root):
+    """(component, ParameterSet element, where) of every binding in a packed SSD."""
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+          "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues"}
+    out = []
+    for comp in ssd_root.iterfind(".//ssd:Component", ns):
+        bindings = comp.findall("ssd:ParameterBindings/ssd:ParameterBinding", ns)
+        for b in bindings:
+            src = b.get("source")
+            if src is not None:
+                assert src.startswith("resources/") and src in z.namelist(), \
+                    f"{src}: a parameter source lives in the archive's resources/"
+                out.append((comp, etree.fromstring(z.read(src)), src))
+            else:
+                for ps in b.iterfind("ssd:ParameterValues/ssv:ParameterSet", ns):
+                    out.append((comp, ps, "inline"))
+    return out
+
+
+@pytest.mark.parametrize("name", example_names() or [None])
+def test_each_component_has_one_parameter_set_named_after_the_system(name, tmp_path):
+    """Ecos applies the sets whose name init(parameter_set=...) gives and keeps one set per name
+    and component; engines differ on names a component lacks. So: one set per component, named
+    after the system, holding only parameters of that component's FMU."""
+    if name is None:
+        pytest.skip("no example systems yet")
+    from fmpy import read_model_description
+    for v in VERSIONS:
+        p = require_ssp(v, name)
+        with zipfile.ZipFile(p) as z:
+            root = etree.fromstring(z.read("SystemStructure.ssd"))
+            system = root.find("{*}System").get("name")
+            sets = _parameter_sets(z, root)
+            assert sets, f"{p}: no parameter sets"
+            seen = {}
+            for comp, ps, where in sets:
+                cname = comp.get("name")
+                assert ps.get("name") == system, \
+                    f"{p}: {cname}'s set ({where}) is named {ps.get('name')!r}, not {system!r}"
+                assert cname not in seen, \
+                    f"{p}: {cname} has two parameter sets ({seen[cname]} and {where})"
+                seen[cname] = where
+                with z.open(comp.get("source")) as f:
+                    data = f.read()
+                tmp = tmp_path / f"{v}-{cname}.fmu"
+                tmp.write_bytes(data)
+                names = {mv.name for mv in read_model_description(str(tmp)).modelVariables
+                         if mv.causality in ("parameter", "structuralParameter")}
+                lacking = [q.get("name") for q in ps.iterfind("{*}Parameters/{*}Parameter")
+                           if q.get("name") not in names]
+                assert not lacking, f"{p}: {cname} ({where}) lacks parameters {lacking}"

@@ -243,7 +243,9 @@ fn committed_examples_carry_exactly_the_connectors_pack_writes() {
             assert!(
                 packed == committed,
                 "{}: its Connectors or Units differ from what `cosim pack` writes from the {v} \
-                 FMUs; write the packed SystemStructure.ssd back into the example",
+                 FMUs (an FMU gained or lost a variable?); write the packed description back: \
+                 target/release/cosim pack {0} --fmu-dir target/fmu/{v} -o /tmp/x.ssp && \
+                 unzip -p /tmp/x.ssp SystemStructure.ssd > {0}",
                 ssd.display()
             );
             for unit in ["\"m\"", "\"rad\"", "\"N\""] {
@@ -321,7 +323,7 @@ fn errors_name_the_archive_and_the_component_never_the_extraction_folder() {
         let bad = edited_member(
             &ssp,
             &d.join(format!("bad_{v}.ssp")),
-            "resources/paper_ladrc.ssv",
+            "resources/paper_ladrc_plant.ssv",
             |s| {
                 let good = r#"<ssv:Parameter name="mass"><ssv:Real value="8.14"/></ssv:Parameter>"#;
                 assert!(s.contains(good), "{s}");
@@ -339,7 +341,7 @@ fn errors_name_the_archive_and_the_component_never_the_extraction_folder() {
         assert!(!ok, "a Boolean mass must fail");
         assert!(
             err.contains(&format!(
-                "{bad_s}/resources/paper_ladrc.ssv: Parameter mass"
+                "{bad_s}/resources/paper_ladrc_plant.ssv: Parameter mass"
             )),
             "{err}"
         );
