@@ -1,8 +1,8 @@
-//! Physics core of the **SpacecraftDisturbance** FMU: the on-orbit disturbances that the
-//! Stewart platform must isolate, as base motion (`base_x` … `base_dwz`) and as an external
-//! wrench on the payload (`ext_fx` … `ext_tz`), under the plant's input names
-//! (`shared/interface.md`). Pure Rust, no FFI: the FMI wrapper lives elsewhere (`src/fmu.rs`,
-//! written by the lead) and maps [`PARAMETERS`] and [`OUTPUT_NAMES`] to FMI variables.
+//! The **SpacecraftDisturbance** FMU: the on-orbit disturbances that the Stewart platform must
+//! isolate, as base motion (`base_x` … `base_dwz`) and as an external wrench on the payload
+//! (`ext_fx` … `ext_tz`), under the plant's input names (`docs/interface.md`). The physics core
+//! ([`Disturbance`]) is plain Rust without FFI; [`fmu`] exports it through `fmu-export`, mapping
+//! [`PARAMETERS`] and [`OUTPUT_NAMES`] (and the bus wrench of [`bus_wrench`]) to FMI variables.
 //!
 //! Sources, each switched on by a parameter, summed:
 //! 1. [`sine`]: sinusoidal base motion (the paper's test; on by default);

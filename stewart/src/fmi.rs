@@ -41,7 +41,7 @@ pub const PARAMETER_UNITS: [(&str, &str); 24] = [
 pub struct PlatformParameterVars(pub [Real; 24]);
 
 impl PlatformParameterVars {
-    /// Declares the parameters with the defaults of `shared/paper/parameters.md`.
+    /// Declares the parameters with the defaults of `docs/parameters.md`.
     pub fn declare(t: &mut TableBuilder) -> Self {
         let d = PlatformParams::default();
         Self(std::array::from_fn(|i| {

@@ -166,7 +166,7 @@ fn decoupling_matrix_maps_leg_forces_to_nominal_accelerations() {
             assert_eq!(j[(r, c)], if r == c { d[r] } else { 0.0 });
         }
     }
-    // a colleague constructs the parameters by field name
+    // a user constructs the parameters by field name
     let custom = PlatformParams {
         base_joint_radius: 0.165,
         top_joint_radius: 0.15,

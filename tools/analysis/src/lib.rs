@@ -1,4 +1,4 @@
-//! `maglev-analysis`: the analysis behind `maglev-report` (issue 8).
+//! `maglev-analysis`: the analysis behind `maglev-report`.
 //!
 //! * [`config`] — the four platforms of the paper (elastic / maglev × uncontrolled / LADRC) and
 //!   their parameter sets, under the interface names.

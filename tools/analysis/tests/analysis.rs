@@ -1,4 +1,4 @@
-//! Checks of the analysis (issue 8): the exact sampled-data transmissibility (a) against the
+//! Checks of the analysis: the exact sampled-data transmissibility (a) against the
 //! swept-sine co-simulation of the FMUs (b) and of the cores, the report's table against the
 //! plant and controller results, the reduction of (a) to the continuous loop, the identified
 //! controller against the controller core, and the one-third-octave band RMS.
@@ -125,7 +125,7 @@ fn table_numbers_match_the_paper_and_the_core_results() {
     // the paper
     assert!((el / 1.7e-3 - 1.0).abs() < 0.05, "elastic resonance {el:e}");
     assert!(mg_l < 1e-7, "maglev + LADRC {mg_l:e}");
-    // the colleagues' time-domain results with the cores (fmu-controller/README.md), 1 %
+    // the time-domain results with the cores (fmu-controller/README.md), 1 %
     for (got, want) in [
         (el, 1.674e-3),
         (mg, 9.27e-7),

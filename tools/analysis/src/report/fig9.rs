@@ -84,7 +84,7 @@ impl Fig9 {
     pub fn table_markdown(&self, md: &mut String, opts: &Options) {
         let f = &self.figures;
         let _ = writeln!(md, "## The paper's figures beside the project's\n");
-        let _ = writeln!(md, "Base sine along x, 1e-4 m at 60.6 rad/s (the elastic platform's resonance), steady-state payload x amplitude. *exact*: the sampled-data transmissibility (section 1) × 1e-4 m; *measured*: least-squares fit at 60.6 rad/s over the last 2 s of the {:.0} s time response from rest (Fig. 9) on the {}; *cores*: the colleagues' reference values measured with the Rust cores (fmu-controller/README.md).\n", if opts.quick { 4.0 } else { 8.0 }, f.measured_backend);
+        let _ = writeln!(md, "Base sine along x, 1e-4 m at 60.6 rad/s (the elastic platform's resonance), steady-state payload x amplitude. *exact*: the sampled-data transmissibility (section 1) × 1e-4 m; *measured*: least-squares fit at 60.6 rad/s over the last 2 s of the {:.0} s time response from rest (Fig. 9) on the {}; *cores*: the reference values measured with the Rust cores in a loop (`cargo test -p fmu-controller`, listed in `fmu-controller/README.md`).\n", if opts.quick { 4.0 } else { 8.0 }, f.measured_backend);
         let _ = writeln!(md, "| configuration | paper | exact (a) | measured (b) | cores (reference) |\n|---|---|---|---|---|");
         let refs = ["1.674e-3", "7.9e-6", "9.27e-7", "5.50e-8"];
         let paper = ["1.7e-3 m", "—", "—", "0.6e-7 m"];
