@@ -39,6 +39,4 @@ fi
 
 cargo build --release -p fmu-bundle -p cosim
 target/release/fmu-bundle
-if target/release/cosim --help 2>/dev/null | grep -q pack; then
-  target/release/cosim pack --examples examples --fmus target/fmu --out target/ssp
-fi
+target/release/cosim pack --examples examples --fmus target/fmu --out target/ssp
