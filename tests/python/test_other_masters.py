@@ -101,10 +101,17 @@ def plant_units(desc, signals) -> dict:
 
 
 def connected_plant_outputs(desc) -> list:
-    """The plant outputs the system connects, in connection order."""
+    """The plant outputs the system connects that depend on no input, in connection order
+    (one with direct feedthrough, such as base_reaction_*, is read by the float-time master
+    after doStep with the old inputs, by cosim after the exchange with the new ones)."""
+    from fmpy import read_model_description
+    plant = next(c for c in desc.components if c.name == "plant")
+    md = read_model_description(str(plant.path))
+    direct = {u.variable.name for u in md.outputs if u.dependencies != []}
     out = []
     for c in desc.connections:
-        if c.start_element == "plant" and c.start_connector not in out:
+        if c.start_element == "plant" and c.start_connector not in out \
+                and c.start_connector not in direct:
             out.append(c.start_connector)
     return out
 
