@@ -5,6 +5,7 @@
 //! line: `fmu_export::export_fmu!(ControllerFmu<Ladrc>);`.
 
 use crate::io::{Inputs, INPUT_NAMES, OUTPUT_NAMES};
+use crate::sampled::Saturation;
 use crate::SensorNoise;
 use crate::{
     ControllerError, Ladrc, LadrcParams, Passive, PassiveParams, Pd, PdParams, SampleLaw, Sampled,
@@ -57,7 +58,8 @@ law_from_params!(
 
 #[derive(Clone)]
 pub struct ControllerVars {
-    /// (index in `INPUT_NAMES`, handle) of the inputs the law reads.
+    /// (index in `INPUT_NAMES`, handle) of the declared inputs (the pose and reference of
+    /// every controller, and what else the law reads).
     inputs: Vec<(usize, Real)>,
     outputs: [Real; 6],
     platform: PlatformParameterVars,
@@ -71,6 +73,10 @@ pub struct ControllerFmu<L: ControllerLaw> {
     vars: ControllerVars,
     ctrl: Sampled<L>,
     inputs: Inputs,
+    /// The tuning in effect is outside the stable range (warned on entering it).
+    unstable: bool,
+    /// The saturation warning was given (saves the logger's lookup on every later step).
+    saturation_warned: bool,
 }
 
 impl<L: ControllerLaw> ControllerFmu<L> {
@@ -87,6 +93,10 @@ impl<L: ControllerLaw> ControllerFmu<L> {
         &self.ctrl
     }
 }
+
+/// Logger keys of the one-time warnings.
+const WARN_UNSTABLE: &str = "unstable tuning at initialization";
+const WARN_SATURATION: &str = "force limit reached";
 
 fn err(e: ControllerError) -> ModelError {
     ModelError::new(e.to_string())
@@ -119,13 +129,14 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
     }
 
     fn declare(t: &mut TableBuilder) -> ControllerVars {
-        let inputs: Vec<(usize, Real)> = L::INPUTS
-            .iter()
-            .map(|&i| {
-                let what = match i / 6 {
-                    0 => "Measured absolute payload pose deviation (plant output)",
-                    1 => "Commanded payload pose deviation",
-                    _ => "Measured payload velocity (plant output)",
+        let inputs: Vec<(usize, Real)> = Sampled::<L>::declared_inputs()
+            .map(|i| {
+                let what = match (i / 6, L::INPUTS.contains(&i)) {
+                    (0, true) => "Measured absolute payload pose deviation (plant output)",
+                    (1, true) => "Commanded payload pose deviation",
+                    (_, true) => "Measured payload velocity (plant output)",
+                    (0, false) => "Measured absolute payload pose deviation (plant output); declared for a uniform controller interface, not used by this controller",
+                    (_, false) => "Commanded payload pose deviation; declared for a uniform controller interface, not used by this controller",
                 };
                 (
                     i,
@@ -137,7 +148,12 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
                 )
             })
             .collect();
-        let deps: Vec<u32> = inputs.iter().map(|(_, h)| h.vr).collect();
+        // The outputs depend only on the inputs the law reads.
+        let deps: Vec<u32> = inputs
+            .iter()
+            .filter(|(i, _)| L::INPUTS.contains(i))
+            .map(|(_, h)| h.vr)
+            .collect();
         let outputs = std::array::from_fn(|k| {
             t.real(
                 Var::output(OUTPUT_NAMES[k])
@@ -192,7 +208,7 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
         vars: &ControllerVars,
         v: &Values,
         t0: f64,
-        _log: &mut Logger,
+        log: &mut Logger,
     ) -> Result<Self, ModelError> {
         let platform = vars.platform.read(v)?;
         let get = |name: &str| {
@@ -211,10 +227,18 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
                 seed: v[seed] as u64,
             }));
         }
+        // A legal but unstable tuning is the user's choice: warn (once per instance, however
+        // often the layer rebuilds the model), never refuse.
+        let unstable = ctrl.unstable_tuning();
+        if let Some(u) = &unstable {
+            log.warn_once(WARN_UNSTABLE, || u.to_string());
+        }
         let mut m = Self {
             vars: vars.clone(),
             ctrl,
             inputs: Inputs::default(),
+            unstable: unstable.is_some(),
+            saturation_warned: false,
         };
         m.read_inputs(v);
         Ok(m)
@@ -231,22 +255,33 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
         v: &mut Values,
         t: f64,
         h: f64,
-        _log: &mut Logger,
+        log: &mut Logger,
     ) -> Result<(), ModelError> {
         self.read_inputs(v);
         // Sampled::do_step checks everything before it changes anything.
         self.ctrl
             .do_step(t, h)
-            .map(|_| ())
-            .map_err(|e| ModelError::rejected(e.to_string()))
+            .map_err(|e| ModelError::rejected(e.to_string()))?;
+        if !self.saturation_warned {
+            if let Some(s) = self.ctrl.first_saturation() {
+                self.saturation_warned = true;
+                log.warn_once(WARN_SATURATION, || saturation_message(s));
+            }
+        }
+        Ok(())
     }
 
-    fn tunables_changed(&mut self, v: &Values, _log: &mut Logger) -> Result<(), ModelError> {
+    fn tunables_changed(&mut self, v: &Values, log: &mut Logger) -> Result<(), ModelError> {
         for (name, h, tunable) in &self.vars.params {
             if *tunable && self.ctrl.parameter(name) != Some(v[*h]) {
                 self.ctrl.set_tunable(name, v[*h]).map_err(err)?;
             }
         }
+        let unstable = self.ctrl.unstable_tuning();
+        if let (Some(u), false) = (&unstable, self.unstable) {
+            log.warning(&format!("{u} (after a change of a tunable parameter)"));
+        }
+        self.unstable = unstable.is_some();
         Ok(())
     }
 
@@ -260,6 +295,17 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
     }
 
     fn load_state(&mut self, r: &mut StateReader) -> Result<(), ModelError> {
-        self.ctrl.deserialize_state(r.bytes()?).map_err(err)
+        self.ctrl.deserialize_state(r.bytes()?).map_err(err)?;
+        self.unstable = self.ctrl.unstable_tuning().is_some();
+        Ok(())
     }
+}
+
+/// The one-time warning on the first saturated sample.
+fn saturation_message(s: &Saturation) -> String {
+    format!(
+        "leg {} reached force_limit at t = {} s (sample {}): the law demanded {:.6} N, {} N applied; \
+         the legs saturate from here on whenever the demand exceeds the limit (warned once)",
+        s.leg, s.time, s.sample, s.demanded, s.applied
+    )
 }

@@ -22,6 +22,7 @@ use crate::decoupling::Decoupling;
 use crate::error::{positive, ControllerError};
 use crate::eso::{EsoDiscretisation, EsoState, MeasurementHold};
 use crate::io::{clamp_forces, Inputs, Sample, DOF};
+use crate::stability::UnstableTuning;
 use crate::sampled::{write_f64s, ParamSpec, SampleLaw, Sampled, WordReader};
 
 /// LADRC parameters (interface names; the platform parameters come separately).
@@ -320,6 +321,10 @@ impl SampleLaw for Ladrc {
             virtual_control,
             saturated,
         }
+    }
+
+    fn unstable_tuning(&self) -> Option<UnstableTuning> {
+        crate::stability::check_ladrc(&self.disc, self.params.omega_c, self.params.xi)
     }
 
     fn demanded_forces(&self, inputs: &Inputs) -> [f64; DOF] {

@@ -26,6 +26,7 @@ pub mod noise;
 pub mod passive;
 pub mod pd;
 pub mod sampled;
+pub mod stability;
 
 pub use clock::{SampleClock, StepPlan, TIME_TOLERANCE};
 pub use decoupling::Decoupling;
@@ -39,4 +40,5 @@ pub use ladrc::{Ladrc, LadrcController, LadrcParams, LadrcState, LADRC_PARAMETER
 pub use noise::SensorNoise;
 pub use passive::{Passive, PassiveController, PassiveParams, PassiveState, PASSIVE_PARAMETERS};
 pub use pd::{Pd, PdController, PdParams, PdState, PD_PARAMETERS};
+pub use stability::UnstableTuning;
 pub use sampled::{ParamSpec, SampleLaw, Sampled, Saturation, Snapshot, WordReader};

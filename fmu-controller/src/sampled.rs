@@ -37,6 +37,7 @@
 //! except snapshot serialisation.
 
 use crate::noise::SensorNoise;
+use crate::stability::UnstableTuning;
 use std::fmt::Debug;
 
 use crate::clock::{SampleClock, StepPlan};
@@ -78,6 +79,11 @@ pub trait SampleLaw {
     /// The leg forces the law demands before the force limit, N (for the saturation
     /// warning; off the hot path). Pure.
     fn demanded_forces(&self, inputs: &Inputs) -> [f64; DOF];
+    /// `Some` when the current tuning is outside the range where the discrete design is
+    /// stable ([`crate::stability`]); a warning, never an error. Off the hot path.
+    fn unstable_tuning(&self) -> Option<UnstableTuning> {
+        None
+    }
     /// Take the sample at t_k (inputs) and advance the state to t_k+1 with `applied` held.
     fn advance(&mut self, inputs: &Inputs, applied: &Sample);
     /// The state, including tunable parameter values.
@@ -329,9 +335,16 @@ impl<L: SampleLaw> Sampled<L> {
         m
     }
 
-    /// Names of the inputs this controller reads (its FMU inputs).
+    /// Names of the inputs this controller reads.
     pub fn input_names() -> impl Iterator<Item = &'static str> {
         L::INPUTS.iter().map(|&i| INPUT_NAMES[i])
+    }
+
+    /// Indices into [`INPUT_NAMES`] of the inputs the controller's FMU declares, in order:
+    /// every controller declares the measured pose and the reference (interface.md), so that
+    /// one controller replaces another without rewiring, plus whatever else its law reads.
+    pub fn declared_inputs() -> impl Iterator<Item = usize> {
+        (0..INPUT_NAMES.len()).filter(|i| *i < 2 * DOF || L::INPUTS.contains(i))
     }
 
     /// The law (parameters, decoupling, observer state).
@@ -357,6 +370,13 @@ impl<L: SampleLaw> Sampled<L> {
     #[must_use]
     pub fn at_sample(&self) -> bool {
         self.at_sample
+    }
+
+    /// `Some` when the tuning in effect is outside the range where the discrete design is
+    /// stable ([`crate::stability`]).
+    #[must_use]
+    pub fn unstable_tuning(&self) -> Option<UnstableTuning> {
+        self.law.unstable_tuning()
     }
 
     /// The first sample of the run whose applied force hit the force limit (cleared by

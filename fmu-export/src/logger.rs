@@ -151,3 +151,18 @@ impl Logger {
         self.log(Status::Ok, "logEvents", message);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn warn_once_gives_each_key_once_and_formats_only_then() {
+        let mut l = Logger::collecting();
+        assert!(l.warn_once("a", || "first".into()));
+        assert!(!l.warn_once("a", || panic!("formatted a second time")));
+        assert!(l.warn_once("b", || "other".into()));
+        let got: Vec<_> = l.collected.iter().map(|(s, _, m)| (*s, m.as_str())).collect();
+        assert_eq!(got, [(Status::Warning, "first"), (Status::Warning, "other")]);
+    }
+}
