@@ -1,4 +1,4 @@
-//! Decoupling matrix of the LADRC controller (paper eqs. 21–24, parameters.md "LADRC").
+//! Decoupling matrix of the LADRC controller (paper eqs. 21–24, `docs/parameters.md`, "LADRC").
 //!
 //! At the nominal pose (payload and base nominal, at rest) the payload EOM reads
 //! `J_p ẍ = H_p F_a + …`, so the control matrix is `B = J_p⁻¹ H_p` and the controller applies

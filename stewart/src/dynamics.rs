@@ -64,7 +64,7 @@ impl BaseMotion {
 
     /// The base motion `tau` seconds after a step start at which the inputs were `pose`
     /// (deviation: translation, rotation vector), `vel` and `acc` (DOF order x y z rx ry rz),
-    /// held to second order as interface.md prescribes:
+    /// held to second order as `docs/interface.md` prescribes:
     ///
     /// ```text
     /// t_b(τ) = p + v τ + ½ a τ²,   v_b(τ) = v + a τ,   a_b(τ) = a

@@ -1,4 +1,4 @@
-//! Joint layout of the 6-6 semi-regular hexagon (parameters.md, "Geometry").
+//! Joint layout of the 6-6 semi-regular hexagon (`docs/parameters.md`, "Geometry").
 //!
 //! Base joint pairs are centred at 0°, 120°, 240°, each joint ±γ_b around its pair centre; top
 //! joint pairs are centred at 60°, 180°, 300°, ±γ_p. Leg 2k joins base angle 120k+γ_b to top angle

@@ -4,7 +4,7 @@
 //! (`fmu-controller`) are built on it. It owns
 //!
 //! * [`params`]: the plant parameters under their interface names, defaults and validation;
-//! * [`geometry`]: the 6-6 joint layout (parameters.md);
+//! * [`geometry`]: the 6-6 joint layout (`docs/parameters.md`);
 //! * [`kinematics`]: leg vectors, lengths, directions, H_p and H_b (eqs. 2–7) at the current poses;
 //! * [`leg_force`]: the axial force law (eq. 8), elastic legs and end stops;
 //! * [`leg_inertia`]: the optional leg masses (eqs. 13–17, re-derived from the kinetic energy);
@@ -12,9 +12,10 @@
 //! * [`plant`]: state, inputs, outputs and the fixed-step RK4 integrator the FMU wraps;
 //! * [`decoupling`]: the LADRC control matrix B = J_p⁻¹ H_p at the nominal pose;
 //! * [`mod@linearize`]: state-space linearization about any operating point;
+//! * [`rotation`]: rotation vectors, their exponential and logarithm maps and Jacobians;
 //! * `fmi` (feature `fmi`): the platform parameters as FMI variables, shared by the FMUs.
 //!
-//! Frames (interface.md): O inertial, origin at the centre of the base joint circle at the
+//! Frames (`docs/interface.md`): O inertial, origin at the centre of the base joint circle at the
 //! nominal pose, z from base to payload; B fixed to the base (= O at nominal); P at the payload
 //! centre of mass (aligned with O at nominal). DOF order `x y z rx ry rz`; every vector has
 //! components in O; angular velocities are in O; SI units.

@@ -1,14 +1,14 @@
-//! Plant parameters, under exactly the names of the FMU interface (`interface.md`), so one SSP
+//! Plant parameters, under exactly the names of the FMU interface (`docs/interface.md`), so one SSP
 //! parameter set feeds the plant and the controllers alike.
 //!
 //! All values are SI (m, rad, kg, kg·m², N/m, N·s/m, m/s², s). The defaults are the project's
-//! completion of the paper's Table 1 (`parameters.json`, key `"plant"`): the maglev platform.
+//! completion of the paper's Table 1 (`docs/parameters.md`): the maglev platform.
 
 use std::fmt;
 
 use nalgebra::Vector3;
 
-/// Length of each leg part used for its rod-like transverse inertia `m·L²/12` (parameters.md:
+/// Length of each leg part used for its rod-like transverse inertia `m·L²/12` (`docs/parameters.md`:
 /// "rod-like transverse inertia m·(0.08 m)²/12"). Not an interface parameter, hence a constant.
 pub const LEG_PART_LENGTH: f64 = 0.08;
 
@@ -101,7 +101,7 @@ pub struct PlatformParams {
 }
 
 impl Default for PlatformParams {
-    /// The maglev platform of `parameters.json` (`"plant"`).
+    /// The maglev platform of `docs/parameters.md`.
     fn default() -> Self {
         Self {
             base_joint_radius: 0.165,
@@ -161,8 +161,8 @@ pub const PARAMETER_NAMES: [&str; 24] = [
 ];
 
 impl PlatformParams {
-    /// The traditional elastic platform of parameters.md (`"elastic_platform"` in
-    /// parameters.json): k = 19 304.5 N/m, c = 14.02 N·s/m, C = 0, everything else default.
+    /// The traditional elastic platform of `docs/parameters.md` ("Elastic legs"):
+    /// k = 19 304.5 N/m, c = 14.02 N·s/m, C = 0, everything else default.
     #[must_use]
     pub fn elastic() -> Self {
         Self {
@@ -173,7 +173,7 @@ impl PlatformParams {
         }
     }
 
-    /// These parameters with the leg masses of parameters.md (`"leg_mass_variant"`): lower part
+    /// These parameters with the leg masses of `docs/parameters.md` ("Leg masses"): lower part
     /// 0.25 kg at 0.04 m from the base joint, upper part 0.10 kg at 0.04 m from the top joint.
     #[must_use]
     pub fn with_leg_masses(self) -> Self {
