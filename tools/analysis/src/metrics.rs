@@ -20,12 +20,93 @@
 //! A window is `[from, to]` in the record's time (s), both ends included; by default the whole
 //! record. Every value is a deterministic function of the CSV and the request.
 
-use cosim::input::InputTable;
 use stewart::{Geometry, PlatformParams, LEG_COUNT};
 
 use crate::fit::SineFit;
 use crate::octave::{third_octave_rms, BandSpectrum};
 use crate::scenarios::{worst_ratio, BAND_RANGE_HZ};
+
+/// A result CSV as `cosim run` writes it: a header `time,comp.var,...`, then one row of numbers
+/// per communication point (Booleans `true`/`false`), times non-decreasing.
+#[derive(Debug, Clone)]
+pub struct Record {
+    /// Where it was read from (for messages).
+    pub file: String,
+    /// Times, s.
+    pub times: Vec<f64>,
+    /// Column names after `time`.
+    pub columns: Vec<String>,
+    /// Per column, one value per row.
+    pub data: Vec<Vec<f64>>,
+}
+
+impl Record {
+    /// Reads a result CSV.
+    pub fn load(path: &std::path::Path) -> Result<Record, String> {
+        let file = path.display().to_string();
+        let text =
+            std::fs::read_to_string(path).map_err(|e| format!("{file}: cannot read: {e}"))?;
+        Self::parse(&file, &text)
+    }
+
+    /// Parses a result CSV (one pass, no allocation per row: records are large).
+    pub fn parse(file: &str, text: &str) -> Result<Record, String> {
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty());
+        let (_, header) = lines
+            .next()
+            .ok_or_else(|| format!("{file}: the file is empty"))?;
+        let mut names = header.split(',').map(|s| s.trim().trim_matches('"'));
+        if names.next() != Some("time") {
+            return Err(format!("{file}: the first column must be 'time'"));
+        }
+        let columns: Vec<String> = names.map(str::to_string).collect();
+        let mut times = Vec::new();
+        let mut data = vec![Vec::new(); columns.len()];
+        for (ln, line) in lines {
+            let mut cells = line.split(',');
+            let bad = |what: &str| format!("{file}: line {}: {what}", ln + 1);
+            let t = cells
+                .next()
+                .and_then(parse_cell)
+                .ok_or_else(|| bad("bad time"))?;
+            if times.last().is_some_and(|&last| t < last) {
+                return Err(bad("times must not decrease"));
+            }
+            times.push(t);
+            let mut n = 0;
+            for (col, c) in data.iter_mut().zip(cells.by_ref()) {
+                col.push(parse_cell(c).ok_or_else(|| bad(&format!("'{}' is not a number", c)))?);
+                n += 1;
+            }
+            if n != columns.len() || cells.next().is_some() {
+                return Err(bad(&format!(
+                    "the header has {} columns",
+                    columns.len() + 1
+                )));
+            }
+        }
+        if times.is_empty() {
+            return Err(format!("{file}: no data rows"));
+        }
+        Ok(Record {
+            file: file.to_string(),
+            times,
+            columns,
+            data,
+        })
+    }
+}
+
+fn parse_cell(s: &str) -> Option<f64> {
+    match s.trim() {
+        "true" => Some(1.0),
+        "false" => Some(0.0),
+        t => t.parse().ok(),
+    }
+}
 
 /// What to compute.
 #[derive(Debug, Clone, PartialEq)]
@@ -174,7 +255,7 @@ impl Request {
     /// `NAME_axis`).
     pub fn evaluate(
         &self,
-        record: &InputTable,
+        record: &Record,
         plant: &PlatformParams,
     ) -> Result<Vec<(String, Value)>, String> {
         let (k0, k1) = self.window(&record.times)?;
@@ -229,7 +310,7 @@ impl Request {
         Ok((k0, k1))
     }
 
-    fn columns(&self, record: &InputTable) -> Result<Vec<usize>, String> {
+    fn columns(&self, record: &Record) -> Result<Vec<usize>, String> {
         self.signals()
             .iter()
             .map(|s| {
@@ -333,14 +414,14 @@ fn json_string(s: &str) -> String {
 mod tests {
     use super::*;
 
-    fn table(cols: &[&str], f: impl Fn(f64) -> Vec<f64>, h: f64, n: usize) -> InputTable {
+    fn table(cols: &[&str], f: impl Fn(f64) -> Vec<f64>, h: f64, n: usize) -> Record {
         let mut text = format!("time,{}\n", cols.join(","));
         for k in 0..n {
             let t = k as f64 * h;
             let row: Vec<String> = f(t).iter().map(|v| format!("{v:e}")).collect();
             text.push_str(&format!("{t:e},{}\n", row.join(",")));
         }
-        InputTable::parse("test.csv", &text).expect("valid table")
+        Record::parse("test.csv", &text).expect("valid table")
     }
 
     #[test]
@@ -427,6 +508,27 @@ mod tests {
             .evaluate(&rec, &PlatformParams::default())
             .unwrap_err()
             .contains("window"));
+    }
+
+    #[test]
+    fn records_parse_booleans_and_name_bad_lines() {
+        let r = Record::parse("r.csv", "time,a.b,a.on\n0,1.5e0,false\n1e-1,-2,true\n\n").unwrap();
+        assert_eq!(r.columns, ["a.b", "a.on"]);
+        assert_eq!(
+            (r.times.clone(), r.data.clone()),
+            (vec![0.0, 0.1], vec![vec![1.5, -2.0], vec![0.0, 1.0]])
+        );
+        for (text, want) in [
+            ("t,a\n0,1\n", "first column"),
+            ("time,a\n0,x\n", "line 2: 'x'"),
+            ("time,a\n0,1,2\n", "line 2: the header has 2"),
+            ("time,a,b\n0,1\n", "line 2: the header has 3"),
+            ("time,a\n1,1\n0,1\n", "line 3: times must not decrease"),
+            ("time,a\n", "no data rows"),
+        ] {
+            let e = Record::parse("r.csv", text).unwrap_err();
+            assert!(e.contains(want) && e.starts_with("r.csv"), "{e}");
+        }
     }
 
     #[test]

@@ -17,7 +17,7 @@
 
 use std::process::ExitCode;
 
-use maglev_analysis::metrics::{to_json, Request};
+use maglev_analysis::metrics::{to_json, Record, Request};
 use stewart::PlatformParams;
 
 const USAGE: &str = "usage: maglev-metrics RESULT.csv --metric name=N,kind=K[,KEY=VALUE...] \
@@ -83,8 +83,7 @@ fn run() -> Result<String, String> {
     let csv = a
         .csv
         .ok_or_else(|| format!("no result CSV given\n{USAGE}"))?;
-    let record =
-        cosim::input::InputTable::load(std::path::Path::new(&csv)).map_err(|e| e.to_string())?;
+    let record = Record::load(std::path::Path::new(&csv))?;
     let mut values = Vec::new();
     for r in &a.requests {
         values.extend(r.evaluate(&record, &a.plant)?);

@@ -25,6 +25,10 @@ def _numeric(rows: Sequence[Dict], col: str) -> bool:
     return bool(vals) and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals)
 
 
+def _numeric_axis(a: specmod.Axis) -> bool:
+    return all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in a.values)
+
+
 def _edges(vals: Sequence[float], log: bool):
     import numpy as np
     v = np.log10(vals) if log else np.asarray(vals, dtype=float)
@@ -52,11 +56,11 @@ def plot_sweep(spec: specmod.Spec, rows: List[Dict], out: Path) -> List[Path]:
     if not any(r.get("status") == "ok" for r in rows):
         return []
     grid = spec.grid_shape()
-    if grid:
+    if grid and all(_numeric_axis(a) for a in grid):
         return [_heatmap(spec, grid, rows, m, out) for m in _metrics(spec, rows)]
     if spec.is_monte_carlo():
         return [_monte_carlo(spec, rows, m, out) for m in _metrics(spec, rows)]
-    if len(spec.axes) == 1 and _numeric(rows, spec.axes[0].name):
+    if len(spec.axes) == 1 and _numeric_axis(spec.axes[0]):
         return [_line(spec, rows, m, out) for m in _metrics(spec, rows)]
     return []
 
