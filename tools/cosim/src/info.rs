@@ -22,17 +22,43 @@ fn start_str(s: &Option<Start>) -> String {
 /// What an FMU declares: version, capabilities, variables, output dependencies.
 #[must_use]
 pub fn describe(fmu: &Fmu) -> String {
-    let md = &fmu.md;
     let mut s = String::new();
+    header(&mut s, fmu);
+    co_simulation(&mut s, fmu);
+    variables(&mut s, fmu);
+    dependencies(&mut s, fmu);
+    let n_par = fmu
+        .md
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter)
+        .count();
+    let _ = writeln!(
+        s,
+        "summary: {} inputs, {} outputs, {} parameters",
+        fmu.inputs().count(),
+        fmu.outputs().count(),
+        n_par
+    );
+    s
+}
+
+fn version_name(v: FmiVersion) -> &'static str {
+    match v {
+        FmiVersion::Fmi2 => "FMI 2.0",
+        FmiVersion::Fmi3 => "FMI 3.0",
+    }
+}
+
+/// File, version, names, token and the optional descriptive attributes.
+fn header(s: &mut String, fmu: &Fmu) {
+    let md = &fmu.md;
     let _ = writeln!(s, "file:             {}", fmu.file);
     let _ = writeln!(
         s,
         "FMI version:      {} ({})",
         md.fmi_version,
-        match fmu.version {
-            FmiVersion::Fmi2 => "FMI 2.0",
-            FmiVersion::Fmi3 => "FMI 3.0",
-        }
+        version_name(fmu.version)
     );
     let _ = writeln!(s, "model name:       {}", md.model_name);
     let _ = writeln!(s, "token:            {}", md.token);
@@ -46,7 +72,11 @@ pub fn describe(fmu: &Fmu) -> String {
             let _ = writeln!(s, "{:<18}{v}", format!("{k}:"));
         }
     }
-    if let Some(cs) = &md.co_simulation {
+}
+
+/// The Co-Simulation capabilities and the default experiment.
+fn co_simulation(s: &mut String, fmu: &Fmu) {
+    if let Some(cs) = &fmu.md.co_simulation {
         let _ = writeln!(
             s,
             "Co-Simulation:    modelIdentifier {}",
@@ -85,7 +115,7 @@ pub fn describe(fmu: &Fmu) -> String {
             cs.max_output_derivative_order
         );
     }
-    if let Some(d) = &md.default_experiment {
+    if let Some(d) = &fmu.md.default_experiment {
         let f = |x: Option<f64>| x.map(model_description::format_f64).unwrap_or("-".into());
         let _ = writeln!(
             s,
@@ -96,6 +126,12 @@ pub fn describe(fmu: &Fmu) -> String {
             f(d.tolerance)
         );
     }
+}
+
+/// One line per variable: name, value reference, type, causality, variability, initial,
+/// unit, start.
+fn variables(s: &mut String, fmu: &Fmu) {
+    let md = &fmu.md;
     let _ = writeln!(s, "variables ({}):", md.variables.len());
     let _ = writeln!(
         s,
@@ -116,61 +152,54 @@ pub fn describe(fmu: &Fmu) -> String {
             start_str(&v.start)
         );
     }
+}
+
+/// Each output with the inputs it depends on directly (and any other declared dependency).
+fn dependencies(s: &mut String, fmu: &Fmu) {
+    let md = &fmu.md;
     let inputs: Vec<_> = fmu.inputs().collect();
     let outputs: Vec<_> = fmu.outputs().collect();
-    if !outputs.is_empty() {
-        let _ = writeln!(s, "output dependencies (direct feedthrough from inputs):");
-        for o in outputs {
-            let decl = md.output_unknown(o.value_reference);
-            let deps: Vec<&str> = inputs
-                .iter()
-                .filter(|i| fmu.output_depends_on(o.value_reference, i.value_reference))
-                .map(|i| i.name.as_str())
-                .collect();
-            let others = match decl.and_then(|u| u.dependencies.as_ref()) {
-                Some(d) => d
-                    .iter()
-                    .filter(|vr| !inputs.iter().any(|i| i.value_reference == **vr))
-                    .filter_map(|vr| md.variable_by_vr(*vr).map(|v| v.name.as_str()))
-                    .collect::<Vec<_>>(),
-                None => vec![],
-            };
-            let note = match decl {
-                None => " (not listed in ModelStructure: all inputs assumed)",
-                Some(u) if u.dependencies.is_none() => " (dependencies undeclared: all inputs)",
-                _ => "",
-            };
-            let _ = writeln!(
-                s,
-                "  {} <- {}{}{}",
-                o.name,
-                if deps.is_empty() {
-                    "no input".to_string()
-                } else {
-                    deps.join(" ")
-                },
-                if others.is_empty() {
-                    String::new()
-                } else {
-                    format!(" [also: {}]", others.join(" "))
-                },
-                note
-            );
-        }
+    if outputs.is_empty() {
+        return;
     }
-    let n_par = md
-        .variables
-        .iter()
-        .filter(|v| v.causality == Causality::Parameter)
-        .count();
-    let _ = writeln!(
-        s,
-        "summary: {} inputs, {} outputs, {} parameters",
-        inputs.len(),
-        fmu.outputs().count(),
-        n_par
-    );
-    s
+    let _ = writeln!(s, "output dependencies (direct feedthrough from inputs):");
+    for o in outputs {
+        let decl = md.output_unknown(o.value_reference);
+        let deps: Vec<&str> = inputs
+            .iter()
+            .filter(|i| fmu.output_depends_on(o.value_reference, i.value_reference))
+            .map(|i| i.name.as_str())
+            .collect();
+        let others: Vec<&str> = match decl.and_then(|u| u.dependencies.as_ref()) {
+            Some(d) => d
+                .iter()
+                .filter(|vr| !inputs.iter().any(|i| i.value_reference == **vr))
+                .filter_map(|vr| md.variable_by_vr(*vr).map(|v| v.name.as_str()))
+                .collect(),
+            None => vec![],
+        };
+        let note = match decl {
+            None => " (not listed in ModelStructure: all inputs assumed)",
+            Some(u) if u.dependencies.is_none() => " (dependencies undeclared: all inputs)",
+            _ => "",
+        };
+        let _ = writeln!(
+            s,
+            "  {} <- {}{}{}",
+            o.name,
+            if deps.is_empty() {
+                "no input".to_string()
+            } else {
+                deps.join(" ")
+            },
+            if others.is_empty() {
+                String::new()
+            } else {
+                format!(" [also: {}]", others.join(" "))
+            },
+            note
+        );
+    }
 }
 
 /// Loads, instantiates, initializes, does one step and terminates. Returns the OK line.
@@ -188,10 +217,7 @@ pub fn check(path: &Path, step: Option<f64>, log: LogLevel) -> Result<String> {
     Ok(format!(
         "OK {} ({}, model {}): instantiated, initialized at t = {}, one step of {} s, terminated",
         fmu.file,
-        match fmu.version {
-            FmiVersion::Fmi2 => "FMI 2.0",
-            FmiVersion::Fmi3 => "FMI 3.0",
-        },
+        version_name(fmu.version),
         fmu.md.model_name,
         t0,
         h
@@ -235,7 +261,11 @@ pub fn describe_system(desc: &SystemDescription) -> Result<String> {
     let mut s = String::new();
     let _ = writeln!(s, "system:           {}", sys.file);
     for (name, fmu) in sys.names.iter().zip(&sys.fmus) {
-        let _ = writeln!(s, "component {name}: {} (model {})", fmu.file, fmu.md.model_name);
+        let _ = writeln!(
+            s,
+            "component {name}: {} (model {})",
+            fmu.file, fmu.md.model_name
+        );
     }
     let g = &sys.graph;
     let _ = writeln!(s, "connections:      {}", g.edges.len());
@@ -243,7 +273,9 @@ pub fn describe_system(desc: &SystemDescription) -> Result<String> {
     let order: Vec<String> = steps
         .iter()
         .map(|st| match st {
-            Step::Get { comp, outputs } => format!("get {} ({})", g.comp_names[*comp], outputs.len()),
+            Step::Get { comp, outputs } => {
+                format!("get {} ({})", g.comp_names[*comp], outputs.len())
+            }
             Step::Set { comp, inputs } => format!("set {} ({})", g.comp_names[*comp], inputs.len()),
         })
         .collect();

@@ -1,8 +1,8 @@
 //! The `cosim` command line.
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use cosim::{Algorithm, LogLevel, Options, SystemDescription};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -46,64 +46,7 @@ impl From<Log> for LogLevel {
 #[derive(Subcommand)]
 enum Cmd {
     /// Run a system (.ssp or .ssd), or FMUs given with --fmu connected by matching names.
-    Run {
-        /// The system: an .ssp archive or an .ssd file.
-        system: Option<PathBuf>,
-        /// Quick mode: an FMU of the system (repeat); an input takes the output of the same
-        /// name of another FMU. Components are named after the models.
-        #[arg(long = "fmu", conflicts_with = "system")]
-        fmus: Vec<PathBuf>,
-        /// Stop time (default: the SSD's DefaultExperiment@stopTime).
-        #[arg(long)]
-        stop_time: Option<f64>,
-        /// Start time (default: DefaultExperiment@startTime, else 0).
-        #[arg(long)]
-        start_time: Option<f64>,
-        /// Base communication step h.
-        #[arg(long)]
-        step: f64,
-        /// Result CSV.
-        #[arg(long, short)]
-        output: PathBuf,
-        #[arg(long, value_enum, default_value = "gauss-seidel")]
-        algorithm: Alg,
-        /// Parameter override comp.var=value (repeat); set after the SSV bindings.
-        #[arg(long = "param", value_name = "COMP.VAR=VALUE")]
-        params: Vec<String>,
-        /// Variable to record (repeat); default: all outputs of all components.
-        #[arg(long = "record", value_name = "COMP.VAR")]
-        record: Vec<String>,
-        /// Output interval, a multiple of the step (default: the step).
-        #[arg(long)]
-        output_interval: Option<f64>,
-        /// CSV time series for unconnected inputs: header time,comp.var,...
-        #[arg(long)]
-        input: Option<PathBuf>,
-        /// Hold Real CSV inputs (zero-order hold) instead of interpolating linearly.
-        #[arg(long)]
-        input_hold: bool,
-        /// Error control by step doubling with FMU-state rollback, relative/absolute
-        /// tolerance TOL (steps h/2^k, k <= 10).
-        #[arg(long, value_name = "TOL")]
-        error_control: Option<f64>,
-        /// A component's own communication step, a multiple of the base step (repeat).
-        #[arg(long = "component-step", value_name = "COMP=H")]
-        component_steps: Vec<String>,
-        /// Extra folder where component and parameter sources are looked up by file name
-        /// (repeat), e.g. target/fmu/fmi2 for an .ssd under examples/.
-        #[arg(long = "resources", value_name = "DIR")]
-        resources: Vec<PathBuf>,
-        /// Which FMU log messages to print.
-        #[arg(long, value_enum, default_value = "warnings")]
-        log: Log,
-        /// Shared library to load globally before the FMUs (repeat), e.g. libpython3.X.so for
-        /// FMUs made with pythonfmu. Also COSIM_PRELOAD=a.so:b.so.
-        #[arg(long = "preload", value_name = "LIB")]
-        preload: Vec<PathBuf>,
-        /// No progress bar.
-        #[arg(long)]
-        quiet: bool,
-    },
+    Run(RunArgs),
     /// Show what an FMU declares (version, capabilities, variables, dependencies), or what a
     /// system (.ssp / .ssd) holds: components, connections, exchange order, algebraic loops.
     Info {
@@ -131,25 +74,89 @@ enum Cmd {
     /// timestamps): `pack SSD --fmu-dir DIR -o OUT.ssp`, or every example for both FMI
     /// versions: `pack --examples examples --fmus target/fmu --out target/ssp`
     /// (writes target/ssp/fmi2/<example>.ssp and target/ssp/fmi3/<example>.ssp).
-    Pack {
-        #[arg(required_unless_present = "examples", conflicts_with = "examples")]
-        ssd: Option<PathBuf>,
-        /// Folder holding the FMUs named by the components' sources (with SSD).
-        #[arg(long, requires = "ssd")]
-        fmu_dir: Option<PathBuf>,
-        /// The .ssp to write (with SSD).
-        #[arg(long, short, requires = "ssd")]
-        output: Option<PathBuf>,
-        /// Folder of example .ssd/.ssv files.
-        #[arg(long, requires_all = ["fmus", "out"])]
-        examples: Option<PathBuf>,
-        /// Folder with fmi2/ and fmi3/ FMU builds (with --examples).
-        #[arg(long)]
-        fmus: Option<PathBuf>,
-        /// Output folder; fmi2/ and fmi3/ are created in it (with --examples).
-        #[arg(long)]
-        out: Option<PathBuf>,
-    },
+    Pack(PackArgs),
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// The system: an .ssp archive or an .ssd file.
+    system: Option<PathBuf>,
+    /// Quick mode: an FMU of the system (repeat); an input takes the output of the same
+    /// name of another FMU. Components are named after the models.
+    #[arg(long = "fmu", conflicts_with = "system")]
+    fmus: Vec<PathBuf>,
+    /// Stop time (default: the SSD's DefaultExperiment@stopTime).
+    #[arg(long)]
+    stop_time: Option<f64>,
+    /// Start time (default: DefaultExperiment@startTime, else 0).
+    #[arg(long)]
+    start_time: Option<f64>,
+    /// Base communication step h.
+    #[arg(long)]
+    step: f64,
+    /// Result CSV.
+    #[arg(long, short)]
+    output: PathBuf,
+    #[arg(long, value_enum, default_value = "gauss-seidel")]
+    algorithm: Alg,
+    /// Parameter override comp.var=value (repeat); set after the SSV bindings.
+    #[arg(long = "param", value_name = "COMP.VAR=VALUE")]
+    params: Vec<String>,
+    /// Variable to record (repeat); default: all outputs of all components.
+    #[arg(long = "record", value_name = "COMP.VAR")]
+    record: Vec<String>,
+    /// Output interval, a multiple of the step (default: the step).
+    #[arg(long)]
+    output_interval: Option<f64>,
+    /// CSV time series for unconnected inputs: header time,comp.var,...
+    #[arg(long)]
+    input: Option<PathBuf>,
+    /// Hold Real CSV inputs (zero-order hold) instead of interpolating linearly.
+    #[arg(long)]
+    input_hold: bool,
+    /// Error control by step doubling with FMU-state rollback, relative/absolute
+    /// tolerance TOL (steps h/2^k, k <= 10).
+    #[arg(long, value_name = "TOL")]
+    error_control: Option<f64>,
+    /// A component's own communication step, a multiple of the base step (repeat).
+    #[arg(long = "component-step", value_name = "COMP=H")]
+    component_steps: Vec<String>,
+    /// Extra folder where component and parameter sources are looked up by file name
+    /// (repeat), e.g. target/fmu/fmi2 for an .ssd under examples/.
+    #[arg(long = "resources", value_name = "DIR")]
+    resources: Vec<PathBuf>,
+    /// Which FMU log messages to print.
+    #[arg(long, value_enum, default_value = "warnings")]
+    log: Log,
+    /// Shared library to load globally before the FMUs (repeat), e.g. libpython3.X.so for
+    /// FMUs made with pythonfmu. Also COSIM_PRELOAD=a.so:b.so.
+    #[arg(long = "preload", value_name = "LIB")]
+    preload: Vec<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+#[derive(Args)]
+struct PackArgs {
+    /// The .ssd to pack (its .ssv sources are found as `cosim run` finds them).
+    #[arg(required_unless_present = "examples", conflicts_with = "examples")]
+    ssd: Option<PathBuf>,
+    /// Folder holding the FMUs named by the components' sources (with SSD).
+    #[arg(long, requires = "ssd")]
+    fmu_dir: Option<PathBuf>,
+    /// The .ssp to write (with SSD).
+    #[arg(long, short, requires = "ssd")]
+    output: Option<PathBuf>,
+    /// Folder of example .ssd/.ssv files.
+    #[arg(long, requires_all = ["fmus", "out"])]
+    examples: Option<PathBuf>,
+    /// Folder with fmi2/ and fmi3/ FMU builds (with --examples).
+    #[arg(long)]
+    fmus: Option<PathBuf>,
+    /// Output folder; fmi2/ and fmi3/ are created in it (with --examples).
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 fn split_kv(s: &str, what: &str) -> Result<(String, String), cosim::Error> {
@@ -169,156 +176,151 @@ fn main() -> ExitCode {
     }
 }
 
+/// The subcommands, each its own stage.
 fn run(cli: Cli) -> Result<(), cosim::Error> {
     match cli.cmd {
-        Cmd::Info { fmu, preload } => {
-            for p in &preload {
-                cosim::fmu::preload(p)?;
-            }
-            if cosim::info::is_system(&fmu) {
-                let desc = SystemDescription::load(&fmu, &[])?;
-                print!("{}", cosim::info::describe_system(&desc)?);
-                return Ok(());
-            }
-            let f = cosim::Fmu::load(&fmu)?;
-            print!("{}", cosim::info::describe(&f));
-        }
+        Cmd::Info { fmu, preload } => info(&fmu, &preload),
         Cmd::Check {
             fmu,
             preload,
             step,
             log,
-        } => {
-            for p in &preload {
-                cosim::fmu::preload(p)?;
-            }
-            let result = if cosim::info::is_system(&fmu) {
-                SystemDescription::load(&fmu, &[])
-                    .and_then(|d| cosim::info::check_system(&d, step))
-                    .map(|s| s.trim_end().to_string())
-            } else {
-                cosim::info::check(&fmu, step, log.into())
-            };
-            match result {
-                Ok(s) => println!("{s}"),
-                Err(e) => {
-                    println!("FAILED {e}");
-                    return Err(e);
-                }
-            }
-        }
-        Cmd::Pack {
-            ssd,
-            fmu_dir,
-            output,
-            examples,
-            fmus,
-            out,
-        } => match (ssd, examples) {
-            (Some(ssd), _) => {
-                let fmu_dir = fmu_dir.ok_or_else(|| {
-                    cosim::Error::new("", "pack", "--fmu-dir is needed with an .ssd")
-                })?;
-                let output = output.ok_or_else(|| {
-                    cosim::Error::new("", "pack", "--output is needed with an .ssd")
-                })?;
-                cosim::pack_ssp(&ssd, &fmu_dir, &output)?;
-                println!("wrote {}", output.display());
-            }
-            (None, Some(ex)) => {
-                let (Some(fmus), Some(out)) = (fmus, out) else {
-                    return Err(cosim::Error::new(
-                        "",
-                        "pack",
-                        "--examples needs --fmus and --out",
-                    ));
-                };
-                for p in cosim::pack_examples(&ex, &fmus, &out)? {
-                    println!("wrote {}", p.display());
-                }
-            }
-            (None, None) => {
-                return Err(cosim::Error::new("", "pack", "give an .ssd or --examples"));
-            }
-        },
-        Cmd::Run {
-            system,
-            fmus,
-            stop_time,
-            start_time,
-            step,
-            output,
-            algorithm,
-            params,
-            record,
-            output_interval,
-            input,
-            input_hold,
-            error_control,
-            component_steps,
-            resources,
-            log,
-            preload,
-            quiet,
-        } => {
-            for p in &preload {
-                cosim::fmu::preload(p)?;
-            }
-            let desc = match (&system, fmus.is_empty()) {
-                (Some(s), _) => SystemDescription::load(s, &resources)?,
-                (None, false) => SystemDescription::quick(&fmus)?,
-                (None, true) => {
-                    return Err(cosim::Error::new(
-                        "",
-                        "run",
-                        "give a system (.ssp or .ssd) or FMUs with --fmu",
-                    ))
-                }
-            };
-            let mut opts = Options {
-                start_time,
-                stop_time,
-                step,
-                algorithm: match algorithm {
-                    Alg::GaussSeidel => Algorithm::GaussSeidel,
-                    Alg::Jacobi => Algorithm::Jacobi,
-                },
-                record,
-                output_interval,
-                input,
-                input_hold,
-                error_control,
-                log: log.into(),
-                progress: !quiet,
-                ..Options::default()
-            };
-            for p in &params {
-                opts.params.push(split_kv(p, "--param")?);
-            }
-            for c in &component_steps {
-                let (k, v) = split_kv(c, "--component-step")?;
-                let h = model_description::parse_f64(&v).ok_or_else(|| {
-                    cosim::Error::new("", "--component-step", format!("'{v}' is not a number"))
-                })?;
-                opts.component_steps.push((k, h));
-            }
-            let sum = cosim::run_description(&desc, &opts, &output)?;
-            eprintln!(
-                "cosim: {} steps, {} rows written to {} in {:.3} s{}{}",
-                sum.steps,
-                sum.rows,
-                output.display(),
-                sum.wall.as_secs_f64(),
-                if sum.rejected > 0 {
-                    format!(", {} steps rejected by error control", sum.rejected)
-                } else {
-                    String::new()
-                },
-                sum.terminated_at
-                    .map(|t| format!(", terminated at t = {t}"))
-                    .unwrap_or_default()
-            );
-        }
+        } => check(&fmu, &preload, step, log),
+        Cmd::Pack(a) => pack(a),
+        Cmd::Run(a) => run_system(&a),
+    }
+}
+
+fn preload_all(libs: &[PathBuf]) -> Result<(), cosim::Error> {
+    for p in libs {
+        cosim::fmu::preload(p)?;
     }
     Ok(())
+}
+
+fn info(fmu: &Path, preload: &[PathBuf]) -> Result<(), cosim::Error> {
+    preload_all(preload)?;
+    if cosim::info::is_system(fmu) {
+        let desc = SystemDescription::load(fmu, &[])?;
+        print!("{}", cosim::info::describe_system(&desc)?);
+    } else {
+        let f = cosim::Fmu::load(fmu)?;
+        print!("{}", cosim::info::describe(&f));
+    }
+    Ok(())
+}
+
+fn check(fmu: &Path, preload: &[PathBuf], step: Option<f64>, log: Log) -> Result<(), cosim::Error> {
+    preload_all(preload)?;
+    let result = if cosim::info::is_system(fmu) {
+        SystemDescription::load(fmu, &[])
+            .and_then(|d| cosim::info::check_system(&d, step))
+            .map(|s| s.trim_end().to_string())
+    } else {
+        cosim::info::check(fmu, step, log.into())
+    };
+    match result {
+        Ok(s) => {
+            println!("{s}");
+            Ok(())
+        }
+        Err(e) => {
+            println!("FAILED {e}");
+            Err(e)
+        }
+    }
+}
+
+fn pack(a: PackArgs) -> Result<(), cosim::Error> {
+    let err = |m: &str| cosim::Error::new("", "pack", m);
+    match (a.ssd, a.examples) {
+        (Some(ssd), _) => {
+            let fmu_dir = a
+                .fmu_dir
+                .ok_or_else(|| err("--fmu-dir is needed with an .ssd"))?;
+            let output = a
+                .output
+                .ok_or_else(|| err("--output is needed with an .ssd"))?;
+            cosim::pack_ssp(&ssd, &fmu_dir, &output)?;
+            println!("wrote {}", output.display());
+        }
+        (None, Some(ex)) => {
+            let (Some(fmus), Some(out)) = (a.fmus, a.out) else {
+                return Err(err("--examples needs --fmus and --out"));
+            };
+            for p in cosim::pack_examples(&ex, &fmus, &out)? {
+                println!("wrote {}", p.display());
+            }
+        }
+        (None, None) => return Err(err("give an .ssd or --examples")),
+    }
+    Ok(())
+}
+
+/// `cosim run`: the system, the options, the run, the one-line summary.
+fn run_system(a: &RunArgs) -> Result<(), cosim::Error> {
+    preload_all(&a.preload)?;
+    let desc = match (&a.system, a.fmus.is_empty()) {
+        (Some(s), _) => SystemDescription::load(s, &a.resources)?,
+        (None, false) => SystemDescription::quick(&a.fmus)?,
+        (None, true) => {
+            return Err(cosim::Error::new(
+                "",
+                "run",
+                "give a system (.ssp or .ssd) or FMUs with --fmu",
+            ))
+        }
+    };
+    let sum = cosim::run_description(&desc, &run_options(a)?, &a.output)?;
+    eprintln!("{}", summary_line(&sum, &a.output));
+    Ok(())
+}
+
+fn run_options(a: &RunArgs) -> Result<Options, cosim::Error> {
+    let mut opts = Options {
+        start_time: a.start_time,
+        stop_time: a.stop_time,
+        step: a.step,
+        algorithm: match a.algorithm {
+            Alg::GaussSeidel => Algorithm::GaussSeidel,
+            Alg::Jacobi => Algorithm::Jacobi,
+        },
+        record: a.record.clone(),
+        output_interval: a.output_interval,
+        input: a.input.clone(),
+        input_hold: a.input_hold,
+        error_control: a.error_control,
+        log: a.log.into(),
+        progress: !a.quiet,
+        ..Options::default()
+    };
+    for p in &a.params {
+        opts.params.push(split_kv(p, "--param")?);
+    }
+    for c in &a.component_steps {
+        let (k, v) = split_kv(c, "--component-step")?;
+        let h = model_description::parse_f64(&v).ok_or_else(|| {
+            cosim::Error::new("", "--component-step", format!("'{v}' is not a number"))
+        })?;
+        opts.component_steps.push((k, h));
+    }
+    Ok(opts)
+}
+
+fn summary_line(sum: &cosim::Summary, output: &Path) -> String {
+    format!(
+        "cosim: {} steps, {} rows written to {} in {:.3} s{}{}",
+        sum.steps,
+        sum.rows,
+        output.display(),
+        sum.wall.as_secs_f64(),
+        if sum.rejected > 0 {
+            format!(", {} steps rejected by error control", sum.rejected)
+        } else {
+            String::new()
+        },
+        sum.terminated_at
+            .map(|t| format!(", terminated at t = {t}"))
+            .unwrap_or_default()
+    )
 }
