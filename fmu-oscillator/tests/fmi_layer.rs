@@ -547,200 +547,220 @@ fn bits(v: &[[f64; 3]]) -> Vec<[u64; 3]> {
 fn misuse_battery_returns_errors_with_messages() {
     for ver in BOTH {
         let f = Fmu::new(ver);
-        // Wrong state: reading and stepping before initialization.
-        assert_eq!(f.get(&[X]), Err(ERROR));
-        assert!(
-            f.last_log().contains("enter initialization mode first"),
-            "{}",
-            f.last_log()
-        );
-        assert_eq!(f.step(0.0, 0.1), ERROR);
-        assert!(
-            f.last_log().contains("not allowed in state Instantiated"),
-            "{}",
-            f.last_log()
-        );
-        // Out-of-range and non-finite parameters are refused before anything changes.
-        assert_eq!(f.set(&[M], &[-1.0]), ERROR);
-        assert!(
-            f.last_log().contains("below its minimum"),
-            "{}",
-            f.last_log()
-        );
-        assert_eq!(f.set(&[F], &[f64::NAN]), ERROR);
-        assert!(f.last_log().contains("must be finite"), "{}", f.last_log());
-        assert_eq!(f.set(&[X], &[1.0]), ERROR);
-        assert!(
-            f.last_log().contains("computed by the model"),
-            "{}",
-            f.last_log()
-        );
-        assert_eq!(f.set(&[0], &[1.0]), ERROR);
-        assert!(
-            f.last_log().contains("independent variable"),
-            "{}",
-            f.last_log()
-        );
+        misuse_before_initialization(&f);
         assert_eq!(f.init(0.0), OK);
-        // Unknown value references and null pointers.
-        assert_eq!(f.get(&[999]), Err(ERROR));
-        assert!(
-            f.last_log().contains("unknown value reference 999"),
-            "{}",
-            f.last_log()
-        );
-        unsafe {
-            let s = match ver {
-                Ver::Two => fmi2GetReal(f.c, std::ptr::null(), 1, std::ptr::null_mut()),
-                Ver::Three => fmi3GetFloat64(f.c, std::ptr::null(), 1, std::ptr::null_mut(), 1),
-            };
-            assert_eq!(s, ERROR);
-            assert!(f.last_log().contains("null pointer"), "{}", f.last_log());
-        }
-        // A fixed parameter after initialization; a tunable one is fine.
-        assert_eq!(f.set(&[X0], &[2.0]), ERROR);
-        assert!(f.last_log().contains("fixed parameter"), "{}", f.last_log());
-        assert_eq!(f.set(&[K], &[0.0]), ERROR);
-        assert!(
-            f.last_log().contains("below its minimum"),
-            "{}",
-            f.last_log()
-        );
-        // Bad steps.
-        assert_eq!(f.step(0.0, 0.0), ERROR);
-        assert!(
-            f.last_log().contains("must be positive"),
-            "{}",
-            f.last_log()
-        );
-        assert_eq!(f.step(0.0, -1e-3), ERROR);
-        assert_eq!(f.step(0.0, f64::NAN), ERROR);
-        assert_eq!(f.step(0.5, 1e-3), ERROR);
-        assert!(
-            f.last_log().contains("steps must be contiguous"),
-            "{}",
-            f.last_log()
-        );
-        // Nothing was lost: the instance still steps from where it was.
-        let before = f.get(&[X]).unwrap()[0];
-        assert_eq!(before, 1.0);
-        assert_eq!(f.step(0.0, 1e-2), OK);
-        assert!((f.get(&[X]).unwrap()[0] - closed_form(1e-2)).abs() < 1e-12);
+        misuse_after_initialization(&f, ver);
         // Unsupported functions say so.
-        unsafe {
-            match ver {
-                Ver::Two => {
-                    assert_eq!(
-                        fmi2GetDirectionalDerivative(
-                            f.c,
-                            std::ptr::null(),
-                            0,
-                            std::ptr::null(),
-                            0,
-                            std::ptr::null(),
-                            std::ptr::null_mut()
-                        ),
-                        ERROR
-                    );
-                    assert!(f.last_log().contains("not supported"), "{}", f.last_log());
-                    assert_eq!(
-                        fmi2SetRealInputDerivatives(
-                            f.c,
-                            std::ptr::null(),
-                            0,
-                            std::ptr::null(),
-                            std::ptr::null()
-                        ),
-                        ERROR
-                    );
-                    assert_eq!(fmi2CancelStep(f.c), ERROR);
-                    let mut t = 0.0;
-                    assert_eq!(fmi2GetRealStatus(f.c, 2, &mut t), OK);
-                    assert_eq!(t, 1e-2);
-                    let mut b = 0;
-                    let vr = [X];
-                    assert_eq!(fmi2GetBoolean(f.c, vr.as_ptr(), 1, &mut b), ERROR);
-                    assert!(
-                        f.last_log().contains("is a Real variable, not Bool"),
-                        "{}",
-                        f.last_log()
-                    );
-                    let bad = [c"noSuchCategory".as_ptr()];
-                    assert_eq!(fmi2SetDebugLogging(f.c, 1, 1, bad.as_ptr()), ERROR);
-                    assert!(
-                        f.last_log().contains("unknown log category"),
-                        "{}",
-                        f.last_log()
-                    );
-                    assert_eq!(fmi2_get_status_unavailable(f.c), DISCARD);
-                }
-                Ver::Three => {
-                    let vr = [X];
-                    let mut x32 = 0f32;
-                    assert_eq!(fmi3GetFloat32(f.c, vr.as_ptr(), 1, &mut x32, 1), ERROR);
-                    assert!(
-                        f.last_log().contains("not a Float32 variable"),
-                        "{}",
-                        f.last_log()
-                    );
-                    let mut i64v = 0i64;
-                    assert_eq!(fmi3GetInt64(f.c, vr.as_ptr(), 1, &mut i64v, 1), ERROR);
-                    let mut clk = false;
-                    assert_eq!(fmi3GetClock(f.c, vr.as_ptr(), 1, &mut clk), ERROR);
-                    let mut out = [0.0; 2];
-                    assert_eq!(
-                        fmi3GetFloat64(f.c, vr.as_ptr(), 1, out.as_mut_ptr(), 2),
-                        ERROR
-                    );
-                    assert!(f.last_log().contains("nValues = 2"), "{}", f.last_log());
-                    assert_eq!(fmi3EnterStepMode(f.c), ERROR);
-                    assert!(f.last_log().contains("Event Mode"), "{}", f.last_log());
-                    let (mut a, mut b, mut c, mut d, mut e, mut g) =
-                        (false, false, false, false, false, 0.0);
-                    assert_eq!(
-                        fmi3UpdateDiscreteStates(
-                            f.c, &mut a, &mut b, &mut c, &mut d, &mut e, &mut g
-                        ),
-                        ERROR
-                    );
-                    let mut n = 0;
-                    assert_eq!(fmi3GetNumberOfVariableDependencies(f.c, A, &mut n), OK);
-                    assert_eq!(n, 1);
-                    let (mut ed, mut ind, mut ei, mut k) =
-                        ([9usize], [0u32], [9usize], [0 as c_int]);
-                    assert_eq!(
-                        fmi3GetVariableDependencies(
-                            f.c,
-                            A,
-                            ed.as_mut_ptr(),
-                            ind.as_mut_ptr(),
-                            ei.as_mut_ptr(),
-                            k.as_mut_ptr(),
-                            1
-                        ),
-                        OK
-                    );
-                    assert_eq!((ed[0], ind[0], ei[0], k[0]), (0, F, 0, 5));
-                    assert_eq!(fmi3GetNumberOfVariableDependencies(f.c, X, &mut n), OK);
-                    assert_eq!(n, 0);
-                    assert_eq!(fmi3GetNumberOfVariableDependencies(f.c, M, &mut n), ERROR);
-                }
-            }
+        match ver {
+            Ver::Two => unsupported_fmi2(&f),
+            Ver::Three => unsupported_fmi3(&f),
         }
-        // Terminate, then stepping is refused; reset brings back the start values.
-        unsafe {
-            match ver {
-                Ver::Two => assert_eq!(fmi2Terminate(f.c), OK),
-                Ver::Three => assert_eq!(fmi3Terminate(f.c), OK),
-            }
+        terminate_then_reset(&f, ver);
+    }
+}
+
+/// Wrong state, out-of-range, non-finite and non-settable values before initialization.
+fn misuse_before_initialization(f: &Fmu) {
+    // Wrong state: reading and stepping before initialization.
+    assert_eq!(f.get(&[X]), Err(ERROR));
+    assert!(
+        f.last_log().contains("enter initialization mode first"),
+        "{}",
+        f.last_log()
+    );
+    assert_eq!(f.step(0.0, 0.1), ERROR);
+    assert!(
+        f.last_log().contains("not allowed in state Instantiated"),
+        "{}",
+        f.last_log()
+    );
+    // Out-of-range and non-finite parameters are refused before anything changes.
+    assert_eq!(f.set(&[M], &[-1.0]), ERROR);
+    assert!(
+        f.last_log().contains("below its minimum"),
+        "{}",
+        f.last_log()
+    );
+    assert_eq!(f.set(&[F], &[f64::NAN]), ERROR);
+    assert!(f.last_log().contains("must be finite"), "{}", f.last_log());
+    assert_eq!(f.set(&[X], &[1.0]), ERROR);
+    assert!(
+        f.last_log().contains("computed by the model"),
+        "{}",
+        f.last_log()
+    );
+    assert_eq!(f.set(&[0], &[1.0]), ERROR);
+    assert!(
+        f.last_log().contains("independent variable"),
+        "{}",
+        f.last_log()
+    );
+}
+
+/// Unknown references, null pointers, fixed parameters and bad steps once initialized: each is
+/// refused and loses nothing.
+fn misuse_after_initialization(f: &Fmu, ver: Ver) {
+    // Unknown value references and null pointers.
+    assert_eq!(f.get(&[999]), Err(ERROR));
+    assert!(
+        f.last_log().contains("unknown value reference 999"),
+        "{}",
+        f.last_log()
+    );
+    unsafe {
+        let s = match ver {
+            Ver::Two => fmi2GetReal(f.c, std::ptr::null(), 1, std::ptr::null_mut()),
+            Ver::Three => fmi3GetFloat64(f.c, std::ptr::null(), 1, std::ptr::null_mut(), 1),
+        };
+        assert_eq!(s, ERROR);
+        assert!(f.last_log().contains("null pointer"), "{}", f.last_log());
+    }
+    // A fixed parameter after initialization; a tunable one is fine.
+    assert_eq!(f.set(&[X0], &[2.0]), ERROR);
+    assert!(f.last_log().contains("fixed parameter"), "{}", f.last_log());
+    assert_eq!(f.set(&[K], &[0.0]), ERROR);
+    assert!(
+        f.last_log().contains("below its minimum"),
+        "{}",
+        f.last_log()
+    );
+    // Bad steps.
+    assert_eq!(f.step(0.0, 0.0), ERROR);
+    assert!(
+        f.last_log().contains("must be positive"),
+        "{}",
+        f.last_log()
+    );
+    assert_eq!(f.step(0.0, -1e-3), ERROR);
+    assert_eq!(f.step(0.0, f64::NAN), ERROR);
+    assert_eq!(f.step(0.5, 1e-3), ERROR);
+    assert!(
+        f.last_log().contains("steps must be contiguous"),
+        "{}",
+        f.last_log()
+    );
+    // Nothing was lost: the instance still steps from where it was.
+    let before = f.get(&[X]).unwrap()[0];
+    assert_eq!(before, 1.0);
+    assert_eq!(f.step(0.0, 1e-2), OK);
+    assert!((f.get(&[X]).unwrap()[0] - closed_form(1e-2)).abs() < 1e-12);
+}
+
+/// The FMI 2.0 functions the layer does not support, and type mismatches.
+fn unsupported_fmi2(f: &Fmu) {
+    unsafe {
+        assert_eq!(
+            fmi2GetDirectionalDerivative(
+                f.c,
+                std::ptr::null(),
+                0,
+                std::ptr::null(),
+                0,
+                std::ptr::null(),
+                std::ptr::null_mut()
+            ),
+            ERROR
+        );
+        assert!(f.last_log().contains("not supported"), "{}", f.last_log());
+        assert_eq!(
+            fmi2SetRealInputDerivatives(
+                f.c,
+                std::ptr::null(),
+                0,
+                std::ptr::null(),
+                std::ptr::null()
+            ),
+            ERROR
+        );
+        assert_eq!(fmi2CancelStep(f.c), ERROR);
+        let mut t = 0.0;
+        assert_eq!(fmi2GetRealStatus(f.c, 2, &mut t), OK);
+        assert_eq!(t, 1e-2);
+        let mut b = 0;
+        let vr = [X];
+        assert_eq!(fmi2GetBoolean(f.c, vr.as_ptr(), 1, &mut b), ERROR);
+        assert!(
+            f.last_log().contains("is a Real variable, not Bool"),
+            "{}",
+            f.last_log()
+        );
+        let bad = [c"noSuchCategory".as_ptr()];
+        assert_eq!(fmi2SetDebugLogging(f.c, 1, 1, bad.as_ptr()), ERROR);
+        assert!(
+            f.last_log().contains("unknown log category"),
+            "{}",
+            f.last_log()
+        );
+        assert_eq!(fmi2_get_status_unavailable(f.c), DISCARD);
+    }
+}
+
+/// The FMI 3.0 functions and types the layer does not support, array-size mismatches, and
+/// the dependency queries.
+fn unsupported_fmi3(f: &Fmu) {
+    unsafe {
+        let vr = [X];
+        let mut x32 = 0f32;
+        assert_eq!(fmi3GetFloat32(f.c, vr.as_ptr(), 1, &mut x32, 1), ERROR);
+        assert!(
+            f.last_log().contains("not a Float32 variable"),
+            "{}",
+            f.last_log()
+        );
+        let mut i64v = 0i64;
+        assert_eq!(fmi3GetInt64(f.c, vr.as_ptr(), 1, &mut i64v, 1), ERROR);
+        let mut clk = false;
+        assert_eq!(fmi3GetClock(f.c, vr.as_ptr(), 1, &mut clk), ERROR);
+        let mut out = [0.0; 2];
+        assert_eq!(
+            fmi3GetFloat64(f.c, vr.as_ptr(), 1, out.as_mut_ptr(), 2),
+            ERROR
+        );
+        assert!(f.last_log().contains("nValues = 2"), "{}", f.last_log());
+        assert_eq!(fmi3EnterStepMode(f.c), ERROR);
+        assert!(f.last_log().contains("Event Mode"), "{}", f.last_log());
+        let (mut a, mut b, mut c, mut d, mut e, mut g) = (false, false, false, false, false, 0.0);
+        assert_eq!(
+            fmi3UpdateDiscreteStates(f.c, &mut a, &mut b, &mut c, &mut d, &mut e, &mut g),
+            ERROR
+        );
+        let mut n = 0;
+        assert_eq!(fmi3GetNumberOfVariableDependencies(f.c, A, &mut n), OK);
+        assert_eq!(n, 1);
+        let (mut ed, mut ind, mut ei, mut k) = ([9usize], [0u32], [9usize], [0 as c_int]);
+        assert_eq!(
+            fmi3GetVariableDependencies(
+                f.c,
+                A,
+                ed.as_mut_ptr(),
+                ind.as_mut_ptr(),
+                ei.as_mut_ptr(),
+                k.as_mut_ptr(),
+                1
+            ),
+            OK
+        );
+        assert_eq!((ed[0], ind[0], ei[0], k[0]), (0, F, 0, 5));
+        assert_eq!(fmi3GetNumberOfVariableDependencies(f.c, X, &mut n), OK);
+        assert_eq!(n, 0);
+        assert_eq!(fmi3GetNumberOfVariableDependencies(f.c, M, &mut n), ERROR);
+    }
+}
+
+/// Terminate, then stepping is refused; reset (FMI 2.0) brings back the start values.
+fn terminate_then_reset(f: &Fmu, ver: Ver) {
+    unsafe {
+        match ver {
+            Ver::Two => assert_eq!(fmi2Terminate(f.c), OK),
+            Ver::Three => assert_eq!(fmi3Terminate(f.c), OK),
         }
-        assert_eq!(f.step(1e-2, 1e-2), ERROR);
-        assert!(f.last_log().contains("Terminated"), "{}", f.last_log());
-        if ver == Ver::Two {
-            unsafe { assert_eq!(fmi2Reset(f.c), OK) };
-            assert_eq!(f.init(0.0), OK);
-            assert_eq!(f.get(&[X]).unwrap()[0], 1.0);
-        }
+    }
+    assert_eq!(f.step(1e-2, 1e-2), ERROR);
+    assert!(f.last_log().contains("Terminated"), "{}", f.last_log());
+    if ver == Ver::Two {
+        unsafe { assert_eq!(fmi2Reset(f.c), OK) };
+        assert_eq!(f.init(0.0), OK);
+        assert_eq!(f.get(&[X]).unwrap()[0], 1.0);
     }
 }
 
