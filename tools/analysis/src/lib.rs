@@ -23,11 +23,14 @@
 //!   stroke and force budgets, the sensor-noise trade-off.
 //! * [`metrics`] — scalar metrics of a recorded `cosim` run (steady amplitude, RMS, peak
 //!   stroke and force, worst ISS band ratio) with the functions above; `maglev-metrics`.
+//! * [`bus_study`] — the platform on a free spacecraft bus (`SpacecraftBus` FMU): momentum of
+//!   bus + payload through the co-simulation, one-way vs two-way payload spectra.
 //! * [`parallel`] — a work queue over the machine's cores (`std::thread::scope`).
 //! * [`report`] — writes `README.md`, the CSVs, and runs `plot_report.py` for the PNGs.
 
 #![allow(clippy::needless_range_loop)]
 
+pub mod bus_study;
 pub mod config;
 pub mod exact;
 pub mod fit;
