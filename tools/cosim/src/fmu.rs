@@ -55,6 +55,13 @@ pub const DISCARD: c_int = 2;
 pub const ERROR: c_int = 3;
 pub const FATAL: c_int = 4;
 
+/// Whether an error is an FMU's fmiDiscard (a step it could not take in one piece; error
+/// control retries it shorter).
+#[must_use]
+pub fn is_discard(e: &Error) -> bool {
+    e.problem.starts_with("returned Discard")
+}
+
 fn status_name(s: c_int) -> &'static str {
     match s {
         OK => "OK",

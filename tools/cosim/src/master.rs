@@ -1031,10 +1031,21 @@ impl Simulation {
     pub fn run_into(&mut self, sink: &mut dyn ResultSink) -> Result<Summary> {
         let start = Instant::now();
         sink.begin(&self.plan.schema).map_err(output_error)?;
-        let mut sum = if self.ec.is_some() {
-            self.run_error_control(sink)?
+        let run = if self.ec.is_some() {
+            self.run_error_control(sink)
         } else {
-            self.run_fixed(sink)?
+            self.run_fixed(sink)
+        };
+        let mut sum = match run {
+            Ok(sum) => sum,
+            Err(e) => {
+                // A failed step: the rows computed before it are kept, then the error reported.
+                if self.block.rows() > 0 {
+                    let _ = sink.write(&mut self.block);
+                }
+                let _ = sink.finish();
+                return Err(e);
+            }
         };
         for inst in &mut self.insts {
             inst.terminate()?;
@@ -1199,7 +1210,17 @@ impl Simulation {
         self.emit_row(time(0), sink, &mut sum)?;
         while tick < total {
             let st: u64 = 1 << (TICK_BITS - k);
-            let term = self.try_step(tick, st, hu)?;
+            let term = match self.try_step(tick, st, hu) {
+                Ok(term) => term,
+                // A discarded step is one an FMU cannot take in one piece: retry it shorter.
+                Err(e) if k < KMAX && crate::fmu::is_discard(&e) => {
+                    sum.rejected += 1;
+                    self.restore_all()?;
+                    k += 1;
+                    continue;
+                }
+                Err(e) => return Err(e),
+            };
             let err = self.step_error();
             if err > 1.0 && k < KMAX {
                 sum.rejected += 1;
