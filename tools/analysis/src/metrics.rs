@@ -11,7 +11,8 @@
 //!   [`crate::scenarios`]): the stroke the end stops see, m;
 //! * [`Metric::PeakForce`] — max over legs and window of |leg_force_i|, N;
 //! * [`Metric::IssRatio`] — worst ratio, over x, y, z and the one-third-octave bands, of the
-//!   payload translational acceleration band RMS to the ISS isolated-payload limit:
+//!   payload translational acceleration band RMS (or any other three, e.g. the base's) to the
+//!   ISS isolated-payload limit:
 //!   [`crate::octave::third_octave_rms`] over [`crate::scenarios::BAND_RANGE_HZ`] and
 //!   [`crate::scenarios::worst_ratio`], exactly as the report's disturbance scenarios. The
 //!   record is the last 2^k samples of the window (the FFT length), uniformly sampled. Also
@@ -133,10 +134,14 @@ pub enum Metric {
         /// The controller's component name.
         component: String,
     },
-    /// Worst ISS band ratio of the plant `component` (`payload_ax`, `_ay`, `_az`, m/s²).
+    /// Worst ISS band ratio of the translational accelerations `component.{acceleration}x`,
+    /// `…y`, `…z` (m/s²): by default the plant's `payload_ax`, `_ay`, `_az`.
     IssRatio {
-        /// The plant's component name.
+        /// The component name.
         component: String,
+        /// The variables' common prefix (default `payload_a`; `base_a` for a disturbance's
+        /// base motion).
+        acceleration: String,
     },
 }
 
@@ -167,7 +172,8 @@ const AXES: [&str; 3] = ["x", "y", "z"];
 
 impl Request {
     /// Parses `name=NAME,kind=KIND,...`: kinds `amplitude` (`signal`, `omega`), `rms`
-    /// (`signal`), `peak_stroke` / `iss_ratio` (`component`, default `plant`), `peak_force`
+    /// (`signal`), `peak_stroke` / `iss_ratio` (`component`, default `plant`; `iss_ratio` also
+    /// `acceleration`, default `payload_a`), `peak_force`
     /// (`component`, default `controller`); optional `from`, `to` (s).
     pub fn parse(s: &str) -> Result<Request, String> {
         let mut kv = std::collections::BTreeMap::new();
@@ -213,6 +219,7 @@ impl Request {
             },
             "iss_ratio" => Metric::IssRatio {
                 component: take("component").unwrap_or("plant").to_string(),
+                acceleration: take("acceleration").unwrap_or("payload_a").to_string(),
             },
             other => {
                 return Err(format!(
@@ -243,9 +250,12 @@ impl Request {
             Metric::Amplitude { signal, .. } | Metric::Rms { signal } => vec![signal.clone()],
             Metric::PeakStroke { component } => legs(component, "leg_length"),
             Metric::PeakForce { component } => legs(component, "leg_force"),
-            Metric::IssRatio { component } => ["ax", "ay", "az"]
+            Metric::IssRatio {
+                component,
+                acceleration,
+            } => ["x", "y", "z"]
                 .iter()
-                .map(|a| format!("{component}.payload_{a}"))
+                .map(|a| format!("{component}.{acceleration}{a}"))
                 .collect(),
         }
     }
@@ -484,6 +494,9 @@ mod tests {
         let Value::Number(r) = v[0].1 else { panic!() };
         assert!((r / want - 1.0).abs() < 0.02, "{r} vs {want}");
         assert_eq!(v[2].1, Value::Label("y"));
+        let q = Request::parse("name=b,kind=iss_ratio,component=disturbance,acceleration=base_a")
+            .unwrap();
+        assert_eq!(q.signals()[2], "disturbance.base_az");
     }
 
     #[test]

@@ -10,7 +10,8 @@
 //!
 //! Metric kinds: `amplitude` (`signal`, `omega` rad/s), `rms` (`signal`), `peak_stroke`
 //! (`component`, default `plant`), `peak_force` (`component`, default `controller`),
-//! `iss_ratio` (`component`, default `plant`); every kind takes an optional window `from`, `to`
+//! `iss_ratio` (`component`, default `plant`; `acceleration`, default `payload_a`: the columns
+//! `component.{acceleration}x|y|z`); every kind takes an optional window `from`, `to`
 //! (s). `--plant NAME=VALUE` sets a plant parameter (interface name) for the nominal leg
 //! lengths of `peak_stroke` (default: the maglev platform). Exit status 1 with a message on
 //! stderr on any error.

@@ -412,6 +412,8 @@ def _metric(file: Path, i: int, table) -> MetricSpec:
     if kind in ("peak_stroke", "peak_force", "iss_ratio"):
         default = "controller" if kind == "peak_force" else "plant"
         args.append(("component", r.pop("component", str, default)))
+    if kind == "iss_ratio":
+        args.append(("acceleration", r.pop("acceleration", str, "payload_a")))
     window = r.pop("window", list)
     if window is not None:
         if (len(window) != 2 or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
