@@ -5,6 +5,7 @@
 - run: an SSP co-simulation runner on fmpy's FMU2Slave / FMU3Slave with the Rust master's
   algorithm and CSV (see maglev_cosim.runner);
 - crosscheck: the Rust master and this runner on the same system, to 1e-12;
+- sweep: parameter sweeps and Monte Carlo studies on dask.distributed (maglev_cosim.sweep);
 - plot: result CSV -> PNG figures with units.
 """
 
