@@ -235,6 +235,10 @@ def _results_dask(client, todo: List[Dict], retries: int) -> Iterator[Tuple[str,
         key = futures.pop(fut)
         if fut.status == "finished":
             yield key, fut.result()
+        elif fut.status == "cancelled":
+            # Not the run's failure: the scheduler dropped it (lost, restarted, shut down).
+            raise CosimError("", "dask", f"the scheduler cancelled the runs ({len(futures) + 1} "
+                             "unfinished); the finished ones are saved: run again to resume")
         else:
             e = fut.exception()
             yield key, {"status": "failed", "error": f"{type(e).__name__}: {e}", "metrics": {},

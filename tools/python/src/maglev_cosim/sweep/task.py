@@ -81,6 +81,9 @@ def _run_in(scratch: Path, task: Dict, t0: float) -> Dict:
     t1 = time.perf_counter()
     m = _SUMMARY.search(p.stderr)
     sim_s = float(m.group(1)) if m else None
+    if p.returncode < 0:
+        return _failed(f"cosim was killed by signal {-p.returncode} (a crash in an FMU?); "
+                       + _message(p.stderr, "cosim"), t0, sim_s)
     if p.returncode != 0:
         return _failed(_message(p.stderr, "cosim"), t0, sim_s)
     left = max(1.0, timeout - (time.perf_counter() - t0))
