@@ -33,7 +33,7 @@
 //! legs' ≈ 100 rad/s), so the boundaries agree closely.
 
 use crate::eso::{EsoDiscretisation, EsoState};
-use nalgebra::Matrix6;
+use nalgebra::{DMatrix, Matrix6};
 use std::fmt;
 
 /// A tuning outside the stable range of the discrete design.
@@ -151,11 +151,40 @@ pub fn ladrc_channel_matrix(disc: &EsoDiscretisation, kp: f64, kd: f64) -> Matri
 /// Spectral radius of the LADRC design loop (module docs).
 #[must_use]
 pub fn ladrc_spectral_radius(disc: &EsoDiscretisation, kp: f64, kd: f64) -> f64 {
-    ladrc_channel_matrix(disc, kp, kd)
-        .complex_eigenvalues()
-        .iter()
-        .map(|z| z.norm())
-        .fold(0.0, f64::max)
+    let m = ladrc_channel_matrix(disc, kp, kd);
+    spectral_radius(&DMatrix::from_fn(6, 6, |r, c| m[(r, c)]))
+}
+
+/// Spectral radius ρ(M) = lim ‖M^n‖^{1/n} by 60 normalised squarings (n = 2⁶⁰): a fixed,
+/// small amount of work that always terminates (an eigenvalue solver's QR iteration need not
+/// converge in a bounded number of steps on the nearly defective matrices of a fast
+/// observer). Jordan blocks of size m bias the estimate by a factor n^{(m−1)/n} — 1 + 1e-16
+/// here — and rounding in the squarings by a few ulps of ln ρ per squaring, so the result is
+/// good to ~1e-12 relative: ample for telling ρ < 1 from ρ ≥ 1 outside a hair's breadth.
+#[must_use]
+pub fn spectral_radius(m: &DMatrix<f64>) -> f64 {
+    let mut b = m.clone();
+    // M^(2^j) = e^{log_scale} · B with ‖B‖ = 1.
+    let mut log_scale = 0.0f64;
+    let mut n = 1.0f64;
+    let norm = |b: &DMatrix<f64>| b.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let s = norm(&b);
+    if !(s > 0.0 && s.is_finite()) {
+        return if s == 0.0 { 0.0 } else { f64::NAN };
+    }
+    b /= s;
+    log_scale += s.ln();
+    for _ in 0..60 {
+        b = &b * &b;
+        let s = norm(&b);
+        if s == 0.0 {
+            return 0.0; // nilpotent
+        }
+        b /= s;
+        log_scale = 2.0 * log_scale + s.ln();
+        n *= 2.0;
+    }
+    (log_scale / n).exp()
 }
 
 /// Check of a LADRC tuning: `Some` when it is outside the stable range.
@@ -177,6 +206,28 @@ pub fn check_ladrc(disc: &EsoDiscretisation, omega_c: f64, xi: f64) -> Option<Un
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn spectral_radius_by_squaring() {
+        // a rotation scaled by 0.9 (complex pair), a Jordan block at 0.95, a nilpotent part
+        let (c, s) = (0.6f64, 0.8f64);
+        let m = DMatrix::from_row_slice(
+            5,
+            5,
+            &[
+                0.9 * c, -0.9 * s, 0.0, 0.0, 0.0, //
+                0.9 * s, 0.9 * c, 0.0, 0.0, 0.0, //
+                0.0, 0.0, 0.95, 1.0, 0.0, //
+                0.0, 0.0, 0.0, 0.95, 0.0, //
+                0.0, 0.0, 0.0, 0.0, 0.0,
+            ],
+        );
+        assert!((spectral_radius(&m) - 0.95).abs() < 1e-12, "{}", spectral_radius(&m));
+        assert!((spectral_radius(&(m * 2.0)) - 1.9).abs() < 1e-12);
+        assert_eq!(spectral_radius(&DMatrix::zeros(3, 3)), 0.0);
+        let nil = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+        assert_eq!(spectral_radius(&nil), 0.0);
+    }
 
     #[test]
     fn pd_closed_form_boundary() {
