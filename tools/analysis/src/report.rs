@@ -173,7 +173,9 @@ pub fn run(opts: &Options) -> Result<Summary, String> {
         }
         Ok(())
     })?;
-    timed(sm, "spacecraft bus study", || crate::bus_study::section(&mut md, opts))?;
+    timed(sm, "spacecraft bus study", || {
+        crate::bus_study::section(&mut md, opts)
+    })?;
     summary.total = t_all.elapsed().as_secs_f64();
     run_markdown(&mut md, opts, &summary);
     let mut f = create(out, "README.md")?;
