@@ -107,6 +107,9 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--serial", action="store_true", help="run in this process, without Dask")
     sw.add_argument("--keep-results", action="store_true",
                     help="keep every run's result CSV in OUT/runs/ (workers must see OUT)")
+    sw.add_argument("--resource", action="append", default=[], metavar="NAME=AMOUNT",
+                    help="a Dask worker resource each run holds (repeat), for workers started "
+                         "with `dask worker --resources NAME=N`")
     sw.add_argument("--retry-failed", action="store_true",
                     help="on resume, run again the runs that failed before")
     sw.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -201,11 +204,18 @@ def main(argv: Optional[List[str]] = None) -> int:
             if ns.scheduler and (ns.workers or ns.serial):
                 raise CosimError("", "--scheduler", "give --scheduler, --workers or --serial, "
                                  "not several (the scheduler's workers run the sweep)")
+            res = {}
+            for r in ns.resource:
+                k, v = _kv(r, "--resource")
+                try:
+                    res[k] = float(v)
+                except ValueError:
+                    raise CosimError("", "--resource", f"'{v}' is not a number") from None
             try:
                 s = run_sweep(ns.spec, ns.out, scheduler=ns.scheduler, workers=ns.workers,
                               serial=ns.serial, keep_results=ns.keep_results,
                               retry_failed=ns.retry_failed, progress=not ns.no_progress,
-                              plots=not ns.no_plots)
+                              plots=not ns.no_plots, resources=res)
             except KeyboardInterrupt:
                 print(f"maglev_cosim: sweep interrupted; the finished runs are in {ns.out}: "
                       "run the same command again to resume", file=sys.stderr)

@@ -201,7 +201,7 @@ def dask_client(scheduler: Optional[str], workers: Optional[int]) -> Iterator[Tu
             except TimeoutError as e:
                 raise CosimError("", "--scheduler", f"no worker joined {scheduler} within 60 s") from e
             n = len(client.scheduler_info(n_workers=-1).get("workers", {}))
-            yield client, f"{scheduler} ({n} workers)"
+            yield client, f"{scheduler} ({n} worker{'s' if n != 1 else ''})"
         finally:
             client.close()
         return
@@ -227,9 +227,11 @@ def _results_serial(todo: List[Dict]) -> Iterator[Tuple[str, Dict]]:
                                 "metrics": {}, "wall_s": None, "sim_s": None}
 
 
-def _results_dask(client, todo: List[Dict], retries: int) -> Iterator[Tuple[str, Dict]]:
+def _results_dask(client, todo: List[Dict], retries: int,
+                  resources: Optional[Dict[str, float]] = None) -> Iterator[Tuple[str, Dict]]:
     from distributed import as_completed
-    futures = {client.submit(run_task, t, key=f"maglev-run-{t['key']}", retries=retries): t["key"]
+    futures = {client.submit(run_task, t, key=f"maglev-run-{t['key']}", retries=retries,
+                             resources=resources or None): t["key"]
                for t in todo}
     for fut in as_completed(list(futures)):
         key = futures.pop(fut)
@@ -296,8 +298,10 @@ def _locked(out: Path):
 
 def run_sweep(spec_path, out, scheduler: Optional[str] = None, workers: Optional[int] = None,
               serial: bool = False, keep_results: bool = False, retry_failed: bool = False,
-              progress: bool = True, plots: bool = True) -> Summary:
-    """Runs (or resumes) the sweep of `spec_path` into the folder `out`."""
+              progress: bool = True, plots: bool = True,
+              resources: Optional[Dict[str, float]] = None) -> Summary:
+    """Runs (or resumes) the sweep of `spec_path` into the folder `out`. `resources`: the Dask
+    worker resources each run holds while it runs (workers started with `--resources`)."""
     spec = specmod.load(spec_path)
     out = Path(out).resolve()
     tools = find_tools()
@@ -320,7 +324,7 @@ def run_sweep(spec_path, out, scheduler: Optional[str] = None, workers: Optional
             with runner as (client, where):
                 t_first = time.perf_counter()
                 results = (_results_serial(todo) if client is None
-                           else _results_dask(client, todo, spec.retries))
+                           else _results_dask(client, todo, spec.retries, resources))
                 for key, res in results:
                     journal.append({"key": key, **res})
                     failed += (res["status"] != "ok") * per_key[key]
