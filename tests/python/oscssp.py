@@ -42,20 +42,21 @@ def component(name, connectors=(), params=None, extra=""):
 def ssd(name, components, connections, stop=1.0, system_extra=""):
     s = HEAD.format(name=name) + "".join(components) + "    </ssd:Elements>\n"
     s += "    <ssd:Connections>\n"
-    for a, o, b, i in connections:
+    for a, o, b, i, *raw in connections:
+        flag = ' suppressUnitConversion="true"' if raw and raw[0] else ""
         s += (f'      <ssd:Connection startElement="{a}" startConnector="{o}" '
-              f'endElement="{b}" endConnector="{i}"/>\n')
+              f'endElement="{b}" endConnector="{i}"{flag}/>\n')
     s += "    </ssd:Connections>\n" + system_extra
     return s + TAIL.format(stop=stop)
 
 
 def coupled_ssd(stop=1.0):
-    """Two Oscillators: driver.x drives driven.F (a coupling gain of 1 N/m: the connector of
-    driven.F is declared in m so that the units match)."""
+    """Two Oscillators: driver.x drives driven.F (a coupling gain of 1 N/m: the connection
+    passes the value from m to N as it is, suppressUnitConversion)."""
     return ssd("coupled", [
         component("driver", [("x", "output", "m")]),
-        component("driven", [("F", "input", "m")], params=dict(x0=0.0, c=1.5)),
-    ], [("driver", "x", "driven", "F")], stop)
+        component("driven", [("F", "input", "N")], params=dict(x0=0.0, c=1.5)),
+    ], [("driver", "x", "driven", "F", True)], stop)
 
 
 def chain_ssd(order=("o1", "o2", "o3"), stop=0.5):
@@ -63,11 +64,11 @@ def chain_ssd(order=("o1", "o2", "o3"), stop=0.5):
     the components listed in `order` in the SSD."""
     comps = {
         "o1": component("o1", [("a", "output", None)]),
-        "o2": component("o2", [("F", "input", "m/s2"), ("a", "output", None)], params=dict(x0=0.5)),
-        "o3": component("o3", [("F", "input", "m/s2")], params=dict(x0=-0.2, k=20.0)),
+        "o2": component("o2", [("F", "input", "N"), ("a", "output", None)], params=dict(x0=0.5)),
+        "o3": component("o3", [("F", "input", "N")], params=dict(x0=-0.2, k=20.0)),
     }
     return ssd("chain", [comps[c] for c in order],
-               [("o1", "a", "o2", "F"), ("o2", "a", "o3", "F")], stop)
+               [("o1", "a", "o2", "F", True), ("o2", "a", "o3", "F", True)], stop)
 
 
 def write_ssp(text, version, out: Path) -> Path:

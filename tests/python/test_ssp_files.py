@@ -117,3 +117,35 @@ def test_each_component_has_one_parameter_set_named_after_the_system(name, tmp_p
                 lacking = [q.get("name") for q in ps.iterfind("{*}Parameters/{*}Parameter")
                            if q.get("name") not in names]
                 assert not lacking, f"{p}: {cname} ({where}) lacks parameters {lacking}"
+
+
+@pytest.mark.parametrize("edit,message", [
+    (('<ssd:Connector name="base_x" kind="input"><ssc:Real unit="m"/>',
+      '<ssd:Connector name="base_x" kind="input"><ssc:Real unit="mm"/>'),
+     "Component plant/Connector base_x: unit 'mm' disagrees with the FMU (StewartPlatform): "
+     "the variable's unit is 'm'"),
+    (('<ssd:Connector name="payload_x" kind="output">', '<ssd:Connector name="payload_x" kind="input">'),
+     "Component plant/Connector payload_x: kind 'input' disagrees with the FMU (StewartPlatform): "
+     "the variable's causality is output"),
+    (('<ssd:Connector name="base_x" kind="input">', '<ssd:Connector name="base_q" kind="input">'),
+     "Component plant/Connector base_q: the component's FMU (StewartPlatform, "
+     "resources/StewartPlatform.fmu) has no variable 'base_q'"),
+], ids=["unit", "kind", "missing"])
+def test_python_loader_refuses_connectors_that_disagree_with_the_fmu(edit, message, tmp_path):
+    """maglev_cosim reads Connectors by the Rust master's rule (tools/cosim: same messages)."""
+    from maglev_cosim import ssp as sspmod
+    from maglev_cosim.fmu import CosimError
+    src = require_ssp("fmi2", "paper_ladrc")
+    bad = tmp_path / "bad.ssp"
+    with zipfile.ZipFile(src) as zi, zipfile.ZipFile(bad, "w") as zo:
+        for n in zi.namelist():
+            data = zi.read(n)
+            if n == "SystemStructure.ssd":
+                text = data.decode()
+                assert edit[0] in text
+                data = text.replace(edit[0], edit[1], 1).encode()
+            zo.writestr(n, data)
+    with pytest.raises(CosimError) as e:
+        sspmod.load(bad)
+    assert message in str(e.value), str(e.value)
+    assert str(e.value).startswith(f"{bad}/SystemStructure.ssd: ")

@@ -355,7 +355,7 @@ impl System {
                         return Err(err("String connections are not supported".into()));
                     }
                     if let (Some(x), Some(y)) = (&uo, &ui) {
-                        if x != y {
+                        if x != y && !conn.suppress_unit_conversion {
                             return Err(err(format!("unit mismatch: '{x}' -> '{y}'")));
                         }
                     }

@@ -78,6 +78,9 @@ pub struct Connection {
     pub start_connector: String,
     pub end_element: Option<String>,
     pub end_connector: String,
+    /// `suppressUnitConversion="true"`: the values pass as they are between connectors of
+    /// different units (SSP 1.0), e.g. a position fed to a force as a 1 N/m coupling.
+    pub suppress_unit_conversion: bool,
     pub line: usize,
 }
 
@@ -684,6 +687,10 @@ fn read_connections(o: &Origin, sys: &Element) -> Result<Vec<Connection>> {
             start_connector: need("startConnector")?,
             end_element: c.attr("endElement").map(str::to_string),
             end_connector: need("endConnector")?,
+            suppress_unit_conversion: c
+                .attr("suppressUnitConversion")
+                .and_then(model_description::parse_bool)
+                .unwrap_or(false),
             line: c.line,
         });
     }
@@ -745,6 +752,7 @@ impl SystemDescription {
                         start_connector: inp.name.clone(),
                         end_element: Some(names[j].clone()),
                         end_connector: inp.name.clone(),
+                        suppress_unit_conversion: false,
                         line: 0,
                     });
                 }

@@ -9,6 +9,10 @@ Sources (`Component@source`, `ParameterBinding@source`) are looked up, in this o
 3. by file name in each extra resource folder given.
 `file:` URIs are taken as paths.
 
+Declared Connectors are checked against the FMUs when a system is loaded (`check_connectors`):
+a missing variable, or a kind, type or unit that disagrees, is an error naming the component
+and the Connector.
+
 Parameter bindings are applied in this order: the system's, then each component's (in the
 SSD's element order). A binding on a component is lenient (names the FMU does not have are
 skipped, so one parameter set feeds several components); a binding on the system needs names
@@ -88,6 +92,8 @@ class Connector:
     kind: str
     kind_of_value: Optional[str] = None
     unit: Optional[str] = None
+    #: the type element's local name as written (Real, Integer, Boolean, String, Binary, ...)
+    type_name: Optional[str] = None
 
 
 @dataclass
@@ -108,6 +114,8 @@ class Connection:
     end_element: Optional[str]
     end_connector: str
     line: int = 0
+    #: suppressUnitConversion="true": values pass as they are between different units
+    suppress_unit_conversion: bool = False
 
     def label(self) -> str:
         a = f"{self.start_element}.{self.start_connector}" if self.start_element else self.start_connector
@@ -190,15 +198,16 @@ def _num(file: str, element: str, a: str, s: str) -> float:
     return v
 
 
-def _value_kind_child(el) -> Tuple[Optional[str], Optional[str]]:
+def _value_kind_child(el) -> Tuple[Optional[str], Optional[str], Optional[str]]:
+    """(the runner's value kind, the type element's local name, unit) of a Connector."""
     for c in children(el):
         n = local(c.tag)
+        if n not in ("Real", "Integer", "Enumeration", "Boolean", "String", "Binary"):
+            continue
         k = {"Real": REAL, "Integer": INTEGER, "Enumeration": INTEGER, "Boolean": BOOLEAN,
              "String": STRING}.get(n)
-        if k is None:
-            continue
-        return k, attr(c, "unit")
-    return None, None
+        return k, n, attr(c, "unit")
+    return None, None, None
 
 
 def _connectors(file: str, owner: str, el) -> List[Connector]:
@@ -210,8 +219,8 @@ def _connectors(file: str, owner: str, el) -> List[Connector]:
         if name is None:
             raise CosimError(file, f"{owner}/Connectors/Connector (line {c.sourceline})",
                              "attribute name is missing")
-        k, unit = _value_kind_child(c)
-        out.append(Connector(name, attr(c, "kind") or "input", k, unit))
+        k, type_name, unit = _value_kind_child(c)
+        out.append(Connector(name, attr(c, "kind") or "input", k, unit, type_name))
     return out
 
 
@@ -281,10 +290,78 @@ def parse_ssv(file: str, data: bytes):
     return parse_parameter_set(file, _parse_xml(file, data))
 
 
+_SSC_TYPE = {"Real": "Real", "Float64": "Real", "Float32": "Real", "Boolean": "Boolean",
+             "String": "String", "Binary": "Binary", "Enumeration": "Integer"}
+_KIND = {"input": "input", "output": "output", "parameter": "parameter",
+         "structuralParameter": "parameter", "calculatedParameter": "calculatedParameter"}
+
+
+def _ssc_type(var) -> Optional[str]:
+    t = var.type
+    if t in _SSC_TYPE:
+        return _SSC_TYPE[t]
+    return "Integer" if t.startswith(("Int", "UInt", "Integer")) else None
+
+
+def _unit(var) -> Optional[str]:
+    if getattr(var, "unit", None):
+        return var.unit
+    dt = getattr(var, "declaredType", None)
+    return getattr(dt, "unit", None) if dt is not None else None
+
+
+def check_connectors(d: SystemDescription) -> None:
+    """Every declared Connector of every component agrees with its FMU: the variable exists,
+    and kind, type and unit agree (the Rust master's rule, with its messages). A Connector
+    without a type or unit takes the FMU's."""
+    from fmpy import read_model_description
+    for c in d.components:
+        if not c.connectors or c.path is None:
+            continue
+        md = read_model_description(str(c.path), validate=False)
+        variables = {v.name: v for v in md.modelVariables}
+        seen = set()
+        for k in c.connectors:
+            el = f"Component {c.name}/Connector {k.name}"
+            if k.name in seen:
+                raise CosimError(d.file, el, "is declared twice")
+            seen.add(k.name)
+            v = variables.get(k.name)
+            if v is None:
+                raise CosimError(d.file, el, f"the component's FMU ({md.modelName}, {c.source}) "
+                                             f"has no variable '{k.name}'")
+            want = _KIND.get(v.causality)
+            if want != k.kind:
+                raise CosimError(d.file, el, f"kind '{k.kind}' disagrees with the FMU "
+                                             f"({md.modelName}): the variable's causality is "
+                                             f"{want or v.causality.lower()}")
+            if k.type_name is not None:
+                t = "Integer" if k.type_name == "Enumeration" else k.type_name
+                if _ssc_type(v) != t:
+                    raise CosimError(d.file, el, f"type ssc:{t} disagrees with the FMU "
+                                                 f"({md.modelName}): the variable is {v.type}")
+            if k.unit is not None and _unit(v) != k.unit:
+                u = _unit(v)
+                raise CosimError(d.file, el, f"unit '{k.unit}' disagrees with the FMU "
+                                             f"({md.modelName}): " +
+                                 (f"the variable's unit is '{u}'" if u else
+                                  "the variable declares no unit"))
+
+
 def load(path: Union[str, Path], resources: Sequence[Path] = ()) -> SystemDescription:
     """Loads an `.ssp` archive (unpacked into a temporary directory, removed by close()) or a
-    bare `.ssd` file."""
-    path = Path(path)
+    bare `.ssd` file, its declared Connectors checked against the FMUs
+    ([check_connectors])."""
+    d = _load(Path(path), resources)
+    try:
+        check_connectors(d)
+    except BaseException:
+        d.close()
+        raise
+    return d
+
+
+def _load(path: Path, resources: Sequence[Path]) -> SystemDescription:
     shown = str(path)
     if path.suffix.lower() == ".ssp":
         try:
@@ -393,7 +470,9 @@ def parse(file: str, data: bytes, base: Path, resources: Sequence[Path] = (),
                 return v
             d.connections.append(Connection(attr(c, "startElement"), need("startConnector"),
                                             attr(c, "endElement"), need("endConnector"),
-                                            c.sourceline or 0))
+                                            c.sourceline or 0,
+                                            parse_bool(attr(c, "suppressUnitConversion") or "")
+                                            or False))
     pb = child(sys_el, "ParameterBindings")
     if pb is not None:
         _bindings(d, file, None, pb, base, resources, resolve)
