@@ -65,6 +65,12 @@ GAUSS_SEIDEL, JACOBI = "gauss-seidel", "jacobi"
 
 # ---------------------------------------------------------------- numbers as Rust does them
 
+def is_discard(e: CosimError) -> bool:
+    """Whether an error is an FMU's fmiDiscard: a step it could not take in one piece, which
+    error control retries shorter."""
+    return e.problem.startswith("returned Discard")
+
+
 def rust_round(v: float) -> float:
     """f64::round: half away from zero, exact."""
     a = abs(v)
@@ -894,6 +900,24 @@ class Simulation:
         for c, a, b in self.ec_groups:
             self.insts[c].get(b if second else a)
 
+    def _try_step(self, tick: int, st: int, time_) -> bool:
+        """The step of `st` ticks from `tick` as one step and as two halves (these left done);
+        returns whether a component asked to terminate."""
+        hu = self.h / float(1 << TICK_BITS)
+        t = time_(tick)
+        self._save_all()
+        term = self._step_all(t, float(st) * hu)
+        self.exchange_at(time_(tick + st), True)
+        self._read_err(False)
+        self._restore_all()
+        half = st // 2
+        term |= self._step_all(t, float(half) * hu)
+        self.exchange_at(time_(tick + half), True)
+        term |= self._step_all(time_(tick + half), float(st - half) * hu)
+        self.exchange_at(time_(tick + st), True)
+        self._read_err(True)
+        return term
+
     def _run_error_control(self, w) -> Summary:
         s = Summary()
         hu = self.h / float(1 << TICK_BITS)
@@ -915,18 +939,16 @@ class Simulation:
         while tick < total:
             st = 1 << (TICK_BITS - k)
             t = time_(tick)
-            big = float(st) * hu
-            self._save_all()
-            term = self._step_all(t, big)
-            self.exchange_at(time_(tick + st), True)
-            self._read_err(False)
-            self._restore_all()
-            half = st // 2
-            term |= self._step_all(t, float(half) * hu)
-            self.exchange_at(time_(tick + half), True)
-            term |= self._step_all(time_(tick + half), float(st - half) * hu)
-            self.exchange_at(time_(tick + st), True)
-            self._read_err(True)
+            try:
+                term = self._try_step(tick, st, time_)
+            except CosimError as e:
+                # A discarded step is one an FMU cannot take in one piece: retry it shorter.
+                if k < KMAX and is_discard(e):
+                    s.rejected += 1
+                    self._restore_all()
+                    k += 1
+                    continue
+                raise
             err = 0.0
             for _, a, b in self.ec_groups:
                 for x, y in zip(a.values, b.values):
