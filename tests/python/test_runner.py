@@ -137,8 +137,8 @@ def test_broken_systems_give_named_errors(case, tmp_path):
               "param-name": "has no variable 'nope'"}[case]
     text = None
     if case == "loop":
-        conns = [("a", "a", "a", "F")]
-        comps = [oscssp.component("a", [("a", "output", "N"), ("F", "input", None)])]
+        conns = [("a", "a", "a", "F", True)]  # m/s2 -> N as it is (suppressUnitConversion)
+        comps = [oscssp.component("a", [("a", "output", None), ("F", "input", None)])]
     elif case == "component":
         conns = [("a", "x", "c", "F")]
     elif case == "connector":

@@ -149,3 +149,15 @@ def test_python_loader_refuses_connectors_that_disagree_with_the_fmu(edit, messa
         sspmod.load(bad)
     assert message in str(e.value), str(e.value)
     assert str(e.value).startswith(f"{bad}/SystemStructure.ssd: ")
+
+
+def test_python_loader_names_archive_members_not_the_unpacked_folder():
+    from maglev_cosim import ssp as sspmod
+    p = require_ssp("fmi2", "paper_ladrc")
+    d = sspmod.load(p)
+    try:
+        origins = {q.origin.split(": Parameter")[0] for q in d.parameters}
+    finally:
+        d.close()
+    assert f"{p}/resources/paper_ladrc_plant.ssv" in origins, origins
+    assert all(o.startswith(str(p)) for o in origins), origins

@@ -377,7 +377,8 @@ def _load(path: Path, resources: Sequence[Path]) -> SystemDescription:
             ssd = Path(tmp) / "SystemStructure.ssd"
             if not ssd.is_file():
                 raise CosimError(shown, "SystemStructure.ssd", "missing from the archive")
-            d = parse(f"{shown}/SystemStructure.ssd", ssd.read_bytes(), Path(tmp), resources)
+            d = parse(f"{shown}/SystemStructure.ssd", ssd.read_bytes(), Path(tmp), resources,
+                      shown_base=shown)
         except BaseException:
             shutil.rmtree(tmp, ignore_errors=True)
             raise
@@ -392,7 +393,7 @@ def _load(path: Path, resources: Sequence[Path]) -> SystemDescription:
 
 
 def parse(file: str, data: bytes, base: Path, resources: Sequence[Path] = (),
-          resolve: bool = True) -> SystemDescription:
+          resolve: bool = True, shown_base: Optional[str] = None) -> SystemDescription:
     root = _parse_xml(file, data)
     if local(root.tag) != "SystemStructureDescription":
         raise CosimError(file, local(root.tag),
@@ -475,14 +476,14 @@ def parse(file: str, data: bytes, base: Path, resources: Sequence[Path] = (),
                                             or False))
     pb = child(sys_el, "ParameterBindings")
     if pb is not None:
-        _bindings(d, file, None, pb, base, resources, resolve)
+        _bindings(d, file, None, pb, base, resources, resolve, shown_base)
     for comp, pb in comp_bindings:
-        _bindings(d, file, comp, pb, base, resources, resolve)
+        _bindings(d, file, comp, pb, base, resources, resolve, shown_base)
     return d
 
 
 def _bindings(d: SystemDescription, file: str, component: Optional[str], pb, base: Path,
-              resources, resolve: bool):
+              resources, resolve: bool, shown_base: Optional[str] = None):
     for b in children(pb, "ParameterBinding"):
         src = attr(b, "source")
         el = (f"Component {component}/" if component else "") + "ParameterBinding" + \
@@ -497,7 +498,9 @@ def _bindings(d: SystemDescription, file: str, component: Optional[str], pb, bas
             p = resolve_source(base, src, resources)
             if p is None:
                 raise CosimError(file, el, f"parameter source '{src}' not found")
-            origin = str(p)
+            # A member of an archive is named X.ssp/member, never by the unpacked folder.
+            origin = (f"{shown_base}/{p.relative_to(base).as_posix()}"
+                      if shown_base and p.is_relative_to(base) else str(p))
             try:
                 data = p.read_bytes()
             except OSError as e:
