@@ -195,6 +195,8 @@ struct TypeDefinitions {
     types: Vec<XTypeDef>,
 }
 
+// The variants are the schema's element names (`<Float64Type>`, ...), which serde matches.
+#[allow(clippy::enum_variant_names)]
 #[derive(Serialize, Deserialize)]
 enum XTypeDef {
     Float64Type(TypeAttrs),
