@@ -1,0 +1,33 @@
+//! The LadrcController FMU through its C API, FMI 2.0 and 3.0: any communication step
+//! (float-summed time with its final sliver, h = T/2 and 2.5·T, random steps) and the one-time
+//! warnings. Scenarios: `fmu-controller/tests/capi/controller.rs`.
+
+#[path = "../../tests/capi/mod.rs"]
+mod capi;
+#[path = "../../tests/capi/controller.rs"]
+mod controller;
+
+use fmu_controller::Ladrc;
+#[allow(unused_imports)]
+use fmu_controller_ladrc as _;
+
+#[test]
+fn float_summed_time_ending_in_a_round_off_sliver() {
+    controller::float_summed_time::<Ladrc>(&[]);
+}
+
+#[test]
+fn steps_of_half_and_two_and_a_half_samples() {
+    controller::half_and_two_and_a_half_samples::<Ladrc>(&[]);
+}
+
+#[test]
+fn random_step_sequence() {
+    controller::random_steps::<Ladrc>(&[]);
+}
+
+#[test]
+fn warnings_for_saturation_and_an_unstable_tuning() {
+    // ω_o = 1e6 rad/s: ω_o·T = 100, far beyond the stable ω_o·T < 10.58 at ω_c·T = 0.01.
+    controller::warnings::<Ladrc>(&[("omega_o", 1e6)], "omega_o", 1000.0, 2e5);
+}
