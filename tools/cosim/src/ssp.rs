@@ -6,7 +6,8 @@
 //!
 //! Sources (`Component@source`, `ParameterBinding@source`) are looked up, in this order:
 //! 1. relative to the folder of the `.ssd` (for an `.ssp`: the archive's root),
-//! 2. by file name in that folder (so `resources/maglev.ssv` finds `examples/maglev.ssv`),
+//! 2. by file name in that folder (so `resources/maglev_pd_plant.ssv` finds
+//!    `examples/maglev_pd_plant.ssv`),
 //! 3. by file name in each `--resources DIR` given (e.g. `target/fmu/fmi2`).
 //!
 //! `file:` URIs are taken as paths.
@@ -120,7 +121,7 @@ pub struct ParameterValue {
     pub value: Literal,
     /// Unit declared in the SSV, if any.
     pub unit: Option<String>,
-    /// Where it came from, for messages (e.g. `maglev.ssv: Parameter leg_stiffness`).
+    /// Where it came from, for messages (e.g. `maglev_pd_plant.ssv: Parameter leg_stiffness`).
     pub origin: String,
     /// Bound on the component itself (unknown names are then skipped, so that one parameter
     /// set can feed several components), or on the system (names must exist).
