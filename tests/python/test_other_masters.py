@@ -31,7 +31,7 @@ from conftest import VERSIONS, example_names, require_ssp
 
 EXAMPLES = example_names()
 STOP = 0.05  # s of simulated time per comparison run (500 steps at the examples' 1e-4 s)
-FLOAT_STOP = 1.0  # s: Σ 1e-4 over 10 000 steps is 0.9999999999999062, leaving a 9.4e-14 s sliver
+FLOAT_STOP = 0.2  # s: Σ 1e-4 over 2000 steps falls 5.7e-15 s short of it: the last step is that sliver
 ECOS_EPS = 1e-9
 
 
@@ -238,8 +238,8 @@ def test_fmpy_ssp_runs_the_example_and_records_every_connection(name):
 
 class FloatTimeMaster:
     """A fixed-step Jacobi master on fmpy that keeps time the way OMSimulator does: t += h,
-    the last step min(h, stop − t), so a run ends with a round-off sliver (9.4e-14 s for
-    h = 1e-4 s over 1 s). Component parameters come from the archive (maglev_cosim.ssp)."""
+    the last step min(h, stop − t), so a run ends with a round-off sliver (5.7e-15 s for
+    h = 1e-4 s over 0.2 s, 9.4e-14 s over 1 s). Component parameters come from the archive (maglev_cosim.ssp)."""
 
     def __init__(self, ssp: Path):
         from fmpy import extract, read_model_description
