@@ -108,12 +108,30 @@ pub(crate) enum Action {
     Set(usize, SetBatch),
 }
 
-/// Where each recorded column's value sits among the slots, by kind of column.
+/// Where each recorded column's value sits among the slots, by kind of column, as runs of
+/// consecutive slots `(first, len)` (the recorded-only variables of a read are laid out in
+/// column order, so a whole component's outputs are a few runs).
 #[derive(Default)]
 struct Gather {
-    r: Vec<usize>,
-    i: Vec<usize>,
-    b: Vec<usize>,
+    r: Vec<(usize, usize)>,
+    i: Vec<(usize, usize)>,
+    b: Vec<(usize, usize)>,
+}
+
+/// Appends `slot` to a list of runs.
+fn push_run(runs: &mut Vec<(usize, usize)>, slot: usize) {
+    match runs.last_mut() {
+        Some((first, len)) if *first + *len == slot => *len += 1,
+        _ => runs.push((slot, 1)),
+    }
+}
+
+/// Copies the runs of `from` to the end of `to` (which has room).
+#[inline]
+fn gather<T: Copy>(to: &mut Vec<T>, from: &[T], runs: &[(usize, usize)]) {
+    for &(first, len) in runs {
+        to.extend_from_slice(&from[first..first + len]);
+    }
 }
 
 /// A variable to record: component, value reference, kind, column name.
@@ -163,7 +181,7 @@ impl ExchangePlan {
                 _ => (ColumnKind::Real, &mut gather.r),
             };
             schema.push(v.name.clone(), kind);
-            list.push(slot);
+            push_run(list, slot);
         }
         let max_bool_batch = b.max_bool_batch;
         ExchangePlan {
@@ -180,9 +198,9 @@ impl ExchangePlan {
     pub fn gather_row(&self, t: f64, block: &mut RowBlock) {
         let v = &self.values;
         block.time.push(t);
-        block.real.extend(self.gather.r.iter().map(|&s| v.r[s]));
-        block.int.extend(self.gather.i.iter().map(|&s| v.i[s]));
-        block.boolean.extend(self.gather.b.iter().map(|&s| v.b[s]));
+        gather(&mut block.real, &v.r, &self.gather.r);
+        gather(&mut block.int, &v.i, &self.gather.i);
+        gather(&mut block.boolean, &v.b, &self.gather.b);
     }
 
     /// Runs the plan for the components with `at[c]`; `full[c]`: also read their recorded

@@ -51,6 +51,10 @@ struct Args {
     /// Folder for the result files (default: the system temp folder).
     #[arg(long)]
     tmp: Option<PathBuf>,
+    /// Run only variant K (0 = floor, in the order printed) once, without warm-up: for
+    /// instruction counts under `valgrind --tool=callgrind`.
+    #[arg(long, value_name = "K")]
+    only: Option<usize>,
 }
 
 /// A variant: what is recorded, where it goes.
@@ -169,6 +173,12 @@ fn main() -> Result<(), String> {
         Out::All("csv", true),
         Out::All("parquet", true),
     ];
+    if let Some(k) = a.only {
+        let v = *variants.get(k).ok_or(format!("--only {k}: there are {} variants", variants.len()))?;
+        let s = bench.run(v)?;
+        println!("{}: {:.3} µs/step", v.label(), s * 1e6);
+        return Ok(());
+    }
     let mut best = vec![f64::INFINITY; variants.len()];
     let mut all: Vec<Vec<f64>> = vec![Vec::new(); variants.len()];
     bench.run(Out::None)?; // warm-up: page cache, lazy symbol binding

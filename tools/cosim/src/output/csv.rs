@@ -26,16 +26,52 @@ pub fn format_f64(buf: &mut Vec<u8>, fmt: &mut zmij::Buffer, x: f64) {
     }
 }
 
+/// Longest text of one value: `-2.2250738585072014e-308` (24 bytes), an `i32` (11), a comma.
+const MAX_VALUE: usize = 25;
+
 /// Writes CSV results to `W` (a file, a `Vec<u8>`, …): one generic writer, no per-value dispatch.
 pub struct CsvWriter<W: Write> {
     out: W,
     buf: Vec<u8>,
-    kinds: Vec<(ColumnKind, usize)>,
+    /// The columns as runs of one kind: (kind, first index among its kind, count).
+    runs: Vec<(ColumnKind, usize, usize)>,
     n_real: usize,
     n_int: usize,
     n_bool: usize,
+    /// Bytes one row can take at most.
+    max_row: usize,
     float: zmij::Buffer,
     int: itoa::Buffer,
+}
+
+/// Appends `s` to `buf`, which has room for it (short copies without a `memcpy` call).
+#[inline(always)]
+fn put(buf: &mut Vec<u8>, s: &[u8]) {
+    let n = s.len();
+    assert!(buf.capacity() - buf.len() >= n && n <= 32);
+    // SAFETY: room checked above; the reads stay inside `s` (overlapping copies of its first
+    // and last bytes), the writes inside the spare capacity, and `set_len` covers only the n
+    // bytes written.
+    unsafe {
+        let src = s.as_ptr();
+        let dst = buf.as_mut_ptr().add(buf.len());
+        if n >= 16 {
+            let a = std::ptr::read_unaligned(src as *const u128);
+            let b = std::ptr::read_unaligned(src.add(n - 16) as *const u128);
+            std::ptr::write_unaligned(dst as *mut u128, a);
+            std::ptr::write_unaligned(dst.add(n - 16) as *mut u128, b);
+        } else if n >= 8 {
+            let a = std::ptr::read_unaligned(src as *const u64);
+            let b = std::ptr::read_unaligned(src.add(n - 8) as *const u64);
+            std::ptr::write_unaligned(dst as *mut u64, a);
+            std::ptr::write_unaligned(dst.add(n - 8) as *mut u64, b);
+        } else {
+            for k in 0..n {
+                *dst.add(k) = *src.add(k);
+            }
+        }
+        buf.set_len(buf.len() + n);
+    }
 }
 
 impl<W: Write> CsvWriter<W> {
@@ -43,10 +79,11 @@ impl<W: Write> CsvWriter<W> {
         CsvWriter {
             out,
             buf: Vec::with_capacity(CHUNK + 4096),
-            kinds: Vec::new(),
+            runs: Vec::new(),
             n_real: 0,
             n_int: 0,
             n_bool: 0,
+            max_row: 0,
             float: zmij::Buffer::new(),
             int: itoa::Buffer::new(),
         }
@@ -57,19 +94,41 @@ impl<W: Write> CsvWriter<W> {
         self.out
     }
 
+    #[inline]
+    fn real(&mut self, x: f64) {
+        if x.is_finite() {
+            put(&mut self.buf, self.float.format_finite(x).as_bytes());
+        } else {
+            format_f64(&mut self.buf, &mut self.float, x);
+        }
+    }
+
     fn row(&mut self, block: &RowBlock, k: usize) {
         let real = &block.real[k * self.n_real..(k + 1) * self.n_real];
         let int = &block.int[k * self.n_int..(k + 1) * self.n_int];
         let boolean = &block.boolean[k * self.n_bool..(k + 1) * self.n_bool];
-        format_f64(&mut self.buf, &mut self.float, block.time[k]);
-        for &(kind, i) in &self.kinds {
-            self.buf.push(b',');
+        self.buf.reserve(self.max_row);
+        self.real(block.time[k]);
+        for r in 0..self.runs.len() {
+            let (kind, first, n) = self.runs[r];
             match kind {
-                ColumnKind::Real => format_f64(&mut self.buf, &mut self.float, real[i]),
-                ColumnKind::Integer => self
-                    .buf
-                    .extend_from_slice(self.int.format(int[i]).as_bytes()),
-                ColumnKind::Boolean => self.buf.push(if boolean[i] { b'1' } else { b'0' }),
+                ColumnKind::Real => {
+                    for &x in &real[first..first + n] {
+                        self.buf.push(b',');
+                        self.real(x);
+                    }
+                }
+                ColumnKind::Integer => {
+                    for &x in &int[first..first + n] {
+                        self.buf.push(b',');
+                        put(&mut self.buf, self.int.format(x).as_bytes());
+                    }
+                }
+                ColumnKind::Boolean => {
+                    for &x in &boolean[first..first + n] {
+                        self.buf.extend_from_slice(if x { b",1" } else { b",0" });
+                    }
+                }
             }
         }
         self.buf.push(b'\n');
@@ -84,7 +143,14 @@ impl<W: Write> CsvWriter<W> {
 
 impl<W: Write> ResultSink for CsvWriter<W> {
     fn begin(&mut self, schema: &Schema) -> io::Result<()> {
-        self.kinds = schema.columns.iter().map(|c| (c.kind, c.index)).collect();
+        self.runs.clear();
+        for c in &schema.columns {
+            match self.runs.last_mut() {
+                Some((kind, first, n)) if *kind == c.kind && *first + *n == c.index => *n += 1,
+                _ => self.runs.push((c.kind, c.index, 1)),
+            }
+        }
+        self.max_row = MAX_VALUE * (schema.columns.len() + 1) + 16;
         self.n_real = schema.n_real;
         self.n_int = schema.n_int;
         self.n_bool = schema.n_bool;

@@ -5,7 +5,7 @@
 //! - [`CsvWriter`]: text, `time,comp.var,...`; Real values and time in the shortest form that
 //!   reads back bit-identical (`zmij`), Integer and Boolean values as integers (`1`/`0`);
 //! - [`ParquetWriter`]: one column per signal (DOUBLE / INT32 / BOOLEAN, same names as the
-//!   CSV), Snappy-compressed, written in row groups as the run goes.
+//!   CSV), LZ4-compressed, written in row groups as the run goes.
 //!
 //! [`open`] picks the format from the file's extension (`.parquet`, else CSV).
 

@@ -1,7 +1,9 @@
 //! Parquet results: a `time` column and one column per recorded signal, with the CSV's names,
-//! as required (non-null) DOUBLE, INT32 and BOOLEAN columns, Snappy-compressed, plain encoding.
-//! Rows are gathered column by column and written as a row group every [`ROW_GROUP_ROWS`] rows,
-//! so a long run never holds more than one row group in memory.
+//! as required (non-null) DOUBLE, INT32 and BOOLEAN columns, plain encoding, LZ4-compressed
+//! (`LZ4_RAW`: on these columns as small as Snappy and cheaper to write), without statistics
+//! (computing them costs about 5 % of a run writing every output). Rows are gathered column by
+//! column and written as a row group every [`ROW_GROUP_ROWS`] rows, so a long run never holds
+//! more than one row group in memory.
 
 use super::{ColumnKind, ResultSink, RowBlock, Schema};
 use parquet::basic::{Compression, Repetition, Type as PhysicalType};
@@ -149,9 +151,9 @@ impl<W: Write + Send> ResultSink for ParquetWriter<W> {
             .take()
             .ok_or_else(|| io::Error::other("parquet: begin called twice"))?;
         let props = WriterProperties::builder()
-            .set_compression(Compression::SNAPPY)
+            .set_compression(Compression::LZ4_RAW)
             .set_dictionary_enabled(false)
-            .set_statistics_enabled(EnabledStatistics::Chunk)
+            .set_statistics_enabled(EnabledStatistics::None)
             .set_max_row_group_row_count(Some(ROW_GROUP_ROWS))
             .set_created_by(format!("cosim {}", env!("CARGO_PKG_VERSION")))
             .build();
@@ -186,5 +188,50 @@ impl<W: Write + Send> ResultSink for ParquetWriter<W> {
             self.out = Some(out);
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::Field;
+
+    #[test]
+    fn typed_columns_read_back_in_row_groups() {
+        let mut s = Schema::default();
+        s.push("a.x".into(), ColumnKind::Real);
+        s.push("a.n".into(), ColumnKind::Integer);
+        s.push("a.on".into(), ColumnKind::Boolean);
+        let rows = ROW_GROUP_ROWS + 10;
+        let file = tempfile::tempfile().unwrap();
+        let mut w = ParquetWriter::new(file);
+        w.begin(&s).unwrap();
+        let mut block = RowBlock::new(&s, 1000);
+        for k in 0..rows {
+            block.time.push(k as f64 * 1e-3);
+            block.real.push(-(k as f64) / 3.0);
+            block.int.push(k as i32 - 5);
+            block.boolean.push(k % 3 == 0);
+            if block.is_full() || k + 1 == rows {
+                w.write(&mut block).unwrap();
+            }
+        }
+        w.finish().unwrap();
+        let r = SerializedFileReader::new(w.into_inner().unwrap()).unwrap();
+        let meta = r.metadata();
+        assert_eq!(meta.num_row_groups(), 2);
+        assert_eq!(meta.row_group(0).num_rows() as usize, ROW_GROUP_ROWS);
+        let schema = meta.file_metadata().schema_descr();
+        let names: Vec<&str> = schema.columns().iter().map(|c| c.name()).collect();
+        assert_eq!(names, ["time", "a.x", "a.n", "a.on"]);
+        for (k, row) in r.get_row_iter(None).unwrap().enumerate() {
+            let row = row.unwrap();
+            let f: Vec<&Field> = row.get_column_iter().map(|(_, f)| f).collect();
+            assert_eq!(f[0], &Field::Double(k as f64 * 1e-3));
+            assert_eq!(f[1], &Field::Double(-(k as f64) / 3.0));
+            assert_eq!(f[2], &Field::Int(k as i32 - 5));
+            assert_eq!(f[3], &Field::Bool(k % 3 == 0));
+        }
     }
 }
