@@ -1,14 +1,19 @@
 //! The report: runs every analysis, writes the CSVs and `README.md` into the output folder and
 //! calls `plot_report.py` (through the project's `.venv`) for the PNGs.
 //!
-//! Sections (each computes its numbers, writes its CSV, contributes markdown):
-//! 1. exact transmissibility of the four Fig. 7 configurations (and the continuous LADRC);
-//! 2. the measured swept sine on the FMUs (or the cores) and its agreement with (1);
-//! 3. Fig. 8: ω_o and ω_c sweeps with the crossings and the bump near the cutoff;
-//! 4. Fig. 9: time response of the six DOF to the paper's base sine, and the table of figures;
-//! 5. disturbance scenarios: one-third-octave payload acceleration vs the ISS limit, stroke and
-//!    force budgets;
-//! 6. the sensor-noise trade-off.
+//! Sections, one submodule each (each computes its numbers, writes its CSV, contributes its
+//! markdown); [`run`] runs them in order and `write_markdown` lays the README out:
+//! 1. `exact_curves`: exact transmissibility of the four Fig. 7 configurations (and the
+//!    continuous LADRC);
+//! 2. `measured`: the measured swept sine on the FMUs (or the cores) and its agreement with
+//!    (1); `cross_check`: the FMI 3.0 builds and the co-simulation master against it;
+//! 3. `fig8`: ω_o and ω_c sweeps with the crossings and the bump near the cutoff;
+//! 4. `fig9`: time response of the six DOF to the paper's base sine, and the table of figures;
+//! 5. `budgets`: disturbance scenarios, one-third-octave payload acceleration vs the ISS limit,
+//!    stroke and force budgets;
+//! 6. `noise_study`: the sensor-noise trade-off;
+//!
+//! then the platform on a free spacecraft bus ([`crate::bus_study`]).
 
 mod budgets;
 mod cross_check;
