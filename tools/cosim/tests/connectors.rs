@@ -348,3 +348,32 @@ fn errors_name_the_archive_and_the_component_never_the_extraction_folder() {
         assert!(!err.contains("cosim-ssp-"), "{err}");
     }
 }
+
+#[test]
+fn suppress_unit_conversion_passes_values_between_units() {
+    let d = test_dir("conn-suppress");
+    build(
+        &d,
+        &Spec::new(Model::Integrator, FmiVersion::Fmi2, "Integ").units("N", "m"),
+    );
+    build(
+        &d,
+        &Spec::new(Model::Gain, FmiVersion::Fmi2, "Gain").units("N", "N"),
+    );
+    let text = ssd(&[("i", "Integ.fmu"), ("g", "Gain.fmu")], LOOP, "");
+    let p = d.join("s.ssd");
+    std::fs::write(&p, &text).unwrap();
+    let desc = SystemDescription::load(&p, &[]).unwrap();
+    let e = cosim::System::new(&desc, desc.load_fmus().unwrap())
+        .err()
+        .expect("m -> N must be refused");
+    assert!(e.to_string().contains("unit mismatch: 'm' -> 'N'"), "{e}");
+    let raw = text.replace(
+        r#"endElement="g" endConnector="u"/>"#,
+        r#"endElement="g" endConnector="u" suppressUnitConversion="true"/>"#,
+    );
+    std::fs::write(&p, raw).unwrap();
+    let desc = SystemDescription::load(&p, &[]).unwrap();
+    assert!(desc.connections[0].suppress_unit_conversion);
+    cosim::System::new(&desc, desc.load_fmus().unwrap()).unwrap();
+}
