@@ -17,7 +17,7 @@ fi
 # libtbb12 for Ecos (ecospy, which the suite runs the example systems in), from Debian when we
 # are root; already present, or unprivileged, setup goes on (the Ecos tests then say what is
 # missing).
-if ! ldconfig -p 2>/dev/null | grep -q 'libtbb\.so\.12'; then
+if ! { ldconfig -p 2>/dev/null || /sbin/ldconfig -p 2>/dev/null; } | grep -q 'libtbb\.so\.12'; then
   if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
     (apt-get install -y -q libtbb12 >/dev/null 2>&1 \
       || { apt-get update -q >/dev/null 2>&1 && apt-get install -y -q libtbb12 >/dev/null 2>&1; }) \
