@@ -11,7 +11,10 @@ Per run (means over the runs):
 * start — cosim's fixed cost, measured apart: the same system run for one step (median of 5);
 * metrics — the maglev-metrics process (start, CSV read, metrics);
 * dask — workers × wall / runs − task: what a worker slot spends per run beyond the task
-  (scheduling, transfer, and on a shared machine, waiting for a core).
+  (scheduling, transfer, and on a shared machine, waiting for a core);
+* cpu — the CPU time (user + system) of the run's two processes: it does not grow when other
+  work competes for the cores, so cores / cpu bounds the throughput of an otherwise idle
+  machine.
 Then Dask's own cost per task, measured apart: no-op tasks through a LocalCluster.
 """
 
@@ -62,7 +65,7 @@ def _dask_round_trip(workers: int, tasks: int = 400) -> float:
 def _means(out: Path) -> Dict[str, float]:
     recs = [json.loads(line) for line in (out / "runs.jsonl").read_text().splitlines() if line]
     ok = [r for r in recs if r.get("status") == "ok"]
-    keys = ("wall_s", "cosim_s", "sim_s", "metrics_s")
+    keys = ("wall_s", "cosim_s", "sim_s", "metrics_s", "cpu_s")
     return {k: statistics.fmean(r[k] for r in ok) for k in keys} | {"ok": len(ok)}
 
 
@@ -75,7 +78,7 @@ def bench(spec_path: Path, workers: List[int]) -> List[str]:
              f"cosim start (one-step run of {s.system_path.name}, median of 5): {start * 1e3:.0f} ms",
              "",
              f"{'engine':<24}{'runs/s':>8}{'×serial':>9}{'start s':>9}{'task ms':>9}"
-             f"{'cosim ms':>10}{'sim ms':>8}{'metric ms':>10}{'dask ms':>9}"]
+             f"{'cosim ms':>10}{'sim ms':>8}{'metric ms':>10}{'dask ms':>9}{'cpu ms':>8}"]
     base = None
     with tempfile.TemporaryDirectory(prefix="maglev-bench-") as d:
         for n in [0] + list(workers):
@@ -83,6 +86,8 @@ def bench(spec_path: Path, workers: List[int]) -> List[str]:
             summ = engine.run_sweep(spec_path, out, workers=n or None, serial=n == 0,
                                     progress=False, plots=False)
             m = _means(out)
+            if n == 0:
+                cpu_serial = m["cpu_s"]
             rate = summ.executed / summ.compute_s
             base = base or rate
             slots = max(n, 1)
@@ -91,9 +96,12 @@ def bench(spec_path: Path, workers: List[int]) -> List[str]:
             lines.append(f"{label:<24}{rate:>8.2f}{rate / base:>9.2f}{summ.startup_s:>9.2f}"
                          f"{m['wall_s'] * 1e3:>9.0f}{m['cosim_s'] * 1e3:>10.0f}"
                          f"{m['sim_s'] * 1e3:>8.0f}{m['metrics_s'] * 1e3:>10.0f}"
-                         f"{dask_ms:>9.0f}" + ("" if m["ok"] == summ.executed
+                         f"{dask_ms:>9.0f}{m['cpu_s'] * 1e3:>8.0f}" + ("" if m["ok"] == summ.executed
                                                 else f"  ({summ.executed - m['ok']} failed)"))
     lines.append("")
+    lines.append(f"CPU per run (serial): {cpu_serial * 1e3:.0f} ms → at most "
+                 + ", ".join(f"{n / cpu_serial:.2f} runs/s on {n} idle core{'s' if n > 1 else ''}"
+                             for n in workers))
     for n in workers:
         lines.append(f"Dask alone, {n} worker{'s' if n > 1 else ''}: "
                      f"{_dask_round_trip(n) * 1e3:.2f} ms per no-op task (400 tasks)")

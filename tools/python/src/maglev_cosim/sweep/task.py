@@ -19,6 +19,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import resource
 import shutil
 import subprocess
 import tempfile
@@ -52,7 +53,8 @@ def run_task(task: Dict) -> Dict:
     """Runs one task: `cosim` = the master's command line without `--output`, `metrics` = the
     maglev-metrics arguments after the CSV, `timeout` (s), `keep` = paths to copy the CSV to.
     Returns {"status", "error", "metrics", "wall_s", "sim_s"} (and, for a run that got through,
-    "cosim_s" and "metrics_s": the two processes' wall times); wall_s is the whole task,
+    "cosim_s" and "metrics_s": the two processes' wall times, "cpu_s": their CPU time, user +
+    system — the task runs its processes one after the other); wall_s is the whole task,
     sim_s the master's own time for the run as it reports it (stepping and writing)."""
     t0 = time.perf_counter()
     for exe in (task["cosim"][0], task["metrics_exe"]):
@@ -70,8 +72,14 @@ def _failed(error: str, t0: float, sim_s=None) -> Dict:
             "wall_s": time.perf_counter() - t0, "sim_s": sim_s}
 
 
+def _children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def _run_in(scratch: Path, task: Dict, t0: float) -> Dict:
     csv = scratch / "result.csv"
+    cpu0 = _children_cpu()
     timeout = float(task["timeout"])
     cmd: List[str] = list(task["cosim"]) + ["--output", str(csv)]
     try:
@@ -103,4 +111,4 @@ def _run_in(scratch: Path, task: Dict, t0: float) -> Dict:
         shutil.copyfile(csv, dest)
     t2 = time.perf_counter()
     return {"status": "ok", "error": "", "metrics": metrics, "wall_s": t2 - t0, "sim_s": sim_s,
-            "cosim_s": t1 - t0, "metrics_s": t2 - t1}
+            "cosim_s": t1 - t0, "metrics_s": t2 - t1, "cpu_s": _children_cpu() - cpu0}
