@@ -265,8 +265,12 @@ impl Bus {
                 w: y.w + (k1.w + (k2.w + k3.w) * 2.0 + k4.w) * c,
             };
         }
-        let finite = y.r.iter().chain(y.v.iter()).chain(y.w.iter()).all(|x| x.is_finite())
-            && y.q.coords.iter().all(|x| x.is_finite());
+        let finite =
+            y.r.iter()
+                .chain(y.v.iter())
+                .chain(y.w.iter())
+                .all(|x| x.is_finite())
+                && y.q.coords.iter().all(|x| x.is_finite());
         if !finite {
             return Err(Diverged { time: s.time });
         }

@@ -4,8 +4,8 @@ use crate::body::{Bus, Loads, Wrench};
 use crate::params::{BusParams, InitialState, EXT_COUNT};
 use crate::state;
 use fmu_export::{
-    export_fmu, Logger, Model, ModelError, ModelInfo, Real, StateReader, StateWriter,
-    TableBuilder, Values, Var,
+    export_fmu, Logger, Model, ModelError, ModelInfo, Real, StateReader, StateWriter, TableBuilder,
+    Values, Var,
 };
 use nalgebra::{Matrix3, Vector3};
 
@@ -139,13 +139,31 @@ fn declare_parameters(t: &mut TableBuilder) -> ([Real; 6], [Real; 3], [Real; 6])
         })
     };
     let com = std::array::from_fn(|i| {
-        param(t, &format!("com_{}", XYZ[i]), d.com[i], "m", "Centre of mass in the bus frame S")
+        param(
+            t,
+            &format!("com_{}", XYZ[i]),
+            d.com[i],
+            "m",
+            "Centre of mass in the bus frame S",
+        )
     });
     let mount = std::array::from_fn(|i| {
         if i < 3 {
-            param(t, &format!("mount_{}", XYZ[i]), d.mount_position[i], "m", "Origin of the platform's base frame B in the bus frame S")
+            param(
+                t,
+                &format!("mount_{}", XYZ[i]),
+                d.mount_position[i],
+                "m",
+                "Origin of the platform's base frame B in the bus frame S",
+            )
         } else {
-            param(t, &format!("mount_r{}", XYZ[i - 3]), d.mount_rotation[i - 3], "rad", "Rotation vector of B's attitude relative to S (takes S's axes to B's)")
+            param(
+                t,
+                &format!("mount_r{}", XYZ[i - 3]),
+                d.mount_rotation[i - 3],
+                "rad",
+                "Rotation vector of B's attitude relative to S (takes S's axes to B's)",
+            )
         }
     });
     (inertia, com, mount)
@@ -176,33 +194,83 @@ impl Model for SpacecraftBus {
             .map(|r| r.vr)
             .collect();
         let base_pose = six_out(t, "base", &POSE, ("m", "rad"), &[], "Pose deviation of the platform's base frame B from nominal (origin in O; rotation vector of its attitude)");
-        let base_vel = six_out(t, "base", &VEL, ("m/s", "rad/s"), &[], "Velocity of B's origin and angular velocity, components in O");
+        let base_vel = six_out(
+            t,
+            "base",
+            &VEL,
+            ("m/s", "rad/s"),
+            &[],
+            "Velocity of B's origin and angular velocity, components in O",
+        );
         let base_acc = six_out(t, "base", &ACC, ("m/s2", "rad/s2"), &all, "Inertial acceleration of B's origin and angular acceleration, components in O (depends directly on every wrench input)");
-        let bus_pose = six_out(t, "bus", &POSE, ("m", "rad"), &[], "Bus centre of mass in O; rotation vector of the bus frame S's attitude in O");
-        let bus_vel = six_out(t, "bus", &VEL, ("m/s", "rad/s"), &[], "Bus centre-of-mass velocity and angular velocity, components in O");
+        let bus_pose = six_out(
+            t,
+            "bus",
+            &POSE,
+            ("m", "rad"),
+            &[],
+            "Bus centre of mass in O; rotation vector of the bus frame S's attitude in O",
+        );
+        let bus_vel = six_out(
+            t,
+            "bus",
+            &VEL,
+            ("m/s", "rad/s"),
+            &[],
+            "Bus centre-of-mass velocity and angular velocity, components in O",
+        );
         let bus_acc = six_out(t, "bus", &ACC, ("m/s2", "rad/s2"), &all, "Bus centre-of-mass acceleration and angular acceleration, components in O (depends directly on every wrench input)");
         let momentum = std::array::from_fn(|i| {
             let n = ["px", "py", "pz", "hx", "hy", "hz"][i];
             t.real(
                 Var::output(&format!("bus_{n}"))
                     .unit(&unit(i, "kg.m/s", "kg.m2/s"))
-                    .describe("Bus linear momentum; angular momentum about O's origin; components in O"),
+                    .describe(
+                        "Bus linear momentum; angular momentum about O's origin; components in O",
+                    ),
             )
         });
-        let energy = t.real(Var::output("bus_kinetic_energy").unit("J").describe("Bus kinetic energy"));
+        let energy = t.real(
+            Var::output("bus_kinetic_energy")
+                .unit("J")
+                .describe("Bus kinetic energy"),
+        );
         let d = BusParams::default();
-        let mass = t.real(Var::parameter("mass", d.mass).unit("kg").min(0.0).describe("Bus mass"));
+        let mass = t.real(
+            Var::parameter("mass", d.mass)
+                .unit("kg")
+                .min(0.0)
+                .describe("Bus mass"),
+        );
         let (inertia, com, mount) = declare_parameters(t);
         let ext_point = std::array::from_fn(|k| {
             std::array::from_fn(|i| {
-                param(t, &format!("ext{}_point_{}", k + 1, XYZ[i]), 0.0, "m", "Point of application of external force k, in the bus frame S")
+                param(
+                    t,
+                    &format!("ext{}_point_{}", k + 1, XYZ[i]),
+                    0.0,
+                    "m",
+                    "Point of application of external force k, in the bus frame S",
+                )
             })
         });
         let init_pose = std::array::from_fn(|i| {
-            param(t, &format!("init_{}", POSE[i]), 0.0, &unit(i, "m", "rad"), "Initial pose deviation of B from nominal (the nominal B is O)")
+            param(
+                t,
+                &format!("init_{}", POSE[i]),
+                0.0,
+                &unit(i, "m", "rad"),
+                "Initial pose deviation of B from nominal (the nominal B is O)",
+            )
         });
         let init_vel = std::array::from_fn(|i| {
-            param(t, &format!("init_{}", VEL[i]), 0.0, &unit(i, "m/s", "rad/s"), "Initial bus centre-of-mass velocity and angular velocity, in O")
+            param(
+                t,
+                &format!("init_{}", VEL[i]),
+                0.0,
+                &unit(i, "m/s", "rad/s"),
+                "Initial bus centre-of-mass velocity and angular velocity, in O",
+            )
         });
         let max_internal_step = t.real(
             Var::parameter("max_internal_step", d.max_internal_step)
@@ -258,7 +326,13 @@ impl Model for SpacecraftBus {
         self.write_state_outputs(v);
     }
 
-    fn do_step(&mut self, v: &mut Values, _t: f64, h: f64, _log: &mut Logger) -> Result<(), ModelError> {
+    fn do_step(
+        &mut self,
+        v: &mut Values,
+        _t: f64,
+        h: f64,
+        _log: &mut Logger,
+    ) -> Result<(), ModelError> {
         self.read_loads(v);
         self.bus
             .step(&self.loads, h)

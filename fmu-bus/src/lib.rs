@@ -9,6 +9,9 @@
 //! - [`state`]: bit-exact state serialisation;
 //! - [`fmu`]: the FMI 2.0 / 3.0 wrapper (variables in the crate README).
 
+// Negated float comparisons (`!(x > 0.0)`) are deliberate: they reject NaN too.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod body;
 pub mod fmu;
 pub mod mount;

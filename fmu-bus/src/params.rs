@@ -97,7 +97,10 @@ impl BusParams {
             }
         };
         if !(self.mass > 0.0 && self.mass.is_finite()) {
-            return Err(ParamError::new("mass", format!("{} must be > 0", self.mass)));
+            return Err(ParamError::new(
+                "mass",
+                format!("{} must be > 0", self.mass),
+            ));
         }
         finite("inertia_*", self.inertia.as_slice())?;
         finite("com_*", self.com.as_slice())?;

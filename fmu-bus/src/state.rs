@@ -64,7 +64,10 @@ pub fn from_bytes(b: &[u8]) -> Result<BusState, String> {
     }
     let q = Quaternion::new(w[7], w[8], w[9], w[10]);
     if (q.norm() - 1.0).abs() > 1e-12 {
-        return Err(format!("SpacecraftBus attitude quaternion has norm {}", q.norm()));
+        return Err(format!(
+            "SpacecraftBus attitude quaternion has norm {}",
+            q.norm()
+        ));
     }
     Ok(BusState {
         time: w[0],

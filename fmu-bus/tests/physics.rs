@@ -11,8 +11,13 @@ fn rel(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
 
 /// A full (non-diagonal) inertia tensor: principal moments `d` turned by a fixed rotation.
 fn turned_inertia(d: [f64; 3]) -> (Matrix3<f64>, Matrix3<f64>) {
-    let r0 = exp_quat(&Vector3::new(0.4, -0.7, 0.25)).to_rotation_matrix().into_inner();
-    (r0 * Matrix3::from_diagonal(&Vector3::from(d)) * r0.transpose(), r0)
+    let r0 = exp_quat(&Vector3::new(0.4, -0.7, 0.25))
+        .to_rotation_matrix()
+        .into_inner();
+    (
+        r0 * Matrix3::from_diagonal(&Vector3::from(d)) * r0.transpose(),
+        r0,
+    )
 }
 
 fn tumbling_params() -> BusParams {
@@ -47,7 +52,11 @@ fn free_body_conserves_momentum_and_energy() {
     let mut pair = Loads::default();
     pair.ext[0].force = line;
     pair.ext[1].force = -line;
-    let (p0, h0, e0) = (bus.linear_momentum(), bus.angular_momentum(), bus.kinetic_energy());
+    let (p0, h0, e0) = (
+        bus.linear_momentum(),
+        bus.angular_momentum(),
+        bus.kinetic_energy(),
+    );
     for _ in 0..10_000 {
         bus.step(&loads, 1e-2).unwrap();
         paired.step(&pair, 1e-2).unwrap();
@@ -121,7 +130,11 @@ fn constant_force_and_torque() {
         bus.step(&loads, 1e-2).unwrap();
     }
     let x = f * (0.5 * 100.0 / p.mass);
-    assert!(rel(&(bus.state().position - x0), &x) < 1e-12, "{}", bus.state().position);
+    assert!(
+        rel(&(bus.state().position - x0), &x) < 1e-12,
+        "{}",
+        bus.state().position
+    );
     assert_eq!(log_quat(&bus.state().attitude), Vector3::zeros());
     // A torque about a principal axis from rest: θ = ½ τ/I t² about that axis.
     let mut bus = Bus::new(&p, 0.0);
@@ -132,7 +145,10 @@ fn constant_force_and_torque() {
     }
     let theta = log_quat(&bus.state().attitude);
     let want = Vector3::new(0.0, 0.0, 0.5 * 4.0 / 400.0 * 100.0);
-    println!("torque 4 N.m about z for 10 s: rotation {:.15} rad (analytic {:.15})", theta.z, want.z);
+    println!(
+        "torque 4 N.m about z for 10 s: rotation {:.15} rad (analytic {:.15})",
+        theta.z, want.z
+    );
     assert!(rel(&theta, &want) < 1e-12);
     // The platform's reaction at B (0.6 m above the CoM), in O: a = F/m, α = I⁻¹ (ρ × F).
     let bus = Bus::new(&p, 0.0);
@@ -170,7 +186,13 @@ fn mount_point_kinematics_on_a_rotating_body() {
     let mut hist = Vec::new();
     for _ in 0..3 {
         let acc = bus.acceleration(&loads);
-        hist.push((bus.base_pose(), bus.base_velocity(), bus.base_acceleration(&acc), bus.state().attitude, acc));
+        hist.push((
+            bus.base_pose(),
+            bus.base_velocity(),
+            bus.base_acceleration(&acc),
+            bus.state().attitude,
+            acc,
+        ));
         bus.step(&loads, dt).unwrap();
     }
     let v3 = |s: &[f64; 6], k: usize| Vector3::new(s[k], s[k + 1], s[k + 2]);
@@ -205,7 +227,11 @@ fn initial_state_puts_b_at_its_given_pose() {
     let mut p = tumbling_params();
     let bus = Bus::new(&p, 0.0);
     // Zero initial pose: B is at O even though S is turned (mount rotation) and offset.
-    assert!(bus.base_pose().iter().all(|x| x.abs() < 1e-15), "{:?}", bus.base_pose());
+    assert!(
+        bus.base_pose().iter().all(|x| x.abs() < 1e-15),
+        "{:?}",
+        bus.base_pose()
+    );
     p.initial.base_position = Vector3::new(1e-3, 0.0, -2e-3);
     p.initial.base_rotation = Vector3::new(0.0, 1e-4, 0.0);
     let bus = Bus::new(&p, 0.0);
@@ -238,7 +264,9 @@ fn state_round_trip_and_refusals() {
     assert!(state::from_bytes(&bytes[..bytes.len() - 1]).is_err());
     let mut bad = bytes;
     bad[0] ^= 1;
-    assert!(state::from_bytes(&bad).unwrap_err().contains("not a SpacecraftBus"));
+    assert!(state::from_bytes(&bad)
+        .unwrap_err()
+        .contains("not a SpacecraftBus"));
     let mut bad = bytes;
     bad[8 * 8..8 * 9].copy_from_slice(&2.0f64.to_bits().to_le_bytes()); // q.w = 2
     assert!(state::from_bytes(&bad).unwrap_err().contains("norm"));

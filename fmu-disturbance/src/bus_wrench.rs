@@ -31,7 +31,8 @@ use crate::params::{DisturbanceParams, MAX_FLUTTER_MODES};
 use crate::reaction_wheel::{LineKind, WheelSpeedProfile, MAX_LINES};
 
 /// Output names, in [`BusWrench::at`] order.
-pub const BUS_WRENCH_NAMES: [&str; 6] = ["bus_fx", "bus_fy", "bus_fz", "bus_tx", "bus_ty", "bus_tz"];
+pub const BUS_WRENCH_NAMES: [&str; 6] =
+    ["bus_fx", "bus_fy", "bus_fz", "bus_tx", "bus_ty", "bus_tz"];
 /// Output units, same order.
 pub const BUS_WRENCH_UNITS: [&str; 6] = ["N", "N", "N", "N.m", "N.m", "N.m"];
 
@@ -89,7 +90,9 @@ impl BusWrench {
                 let (cos, sin) = match line.kind {
                     LineKind::RadialForce => (about_com(r, &s(&e1), &z), about_com(r, &s(&e2), &z)),
                     LineKind::AxialForce => (about_com(r, &s(&n), &z), [0.0; 6]),
-                    LineKind::RadialTorque => (about_com(r, &z, &s(&e1)), about_com(r, &z, &s(&e2))),
+                    LineKind::RadialTorque => {
+                        (about_com(r, &z, &s(&e1)), about_com(r, &z, &s(&e2)))
+                    }
                 };
                 w.lines[w.n_lines] = WrenchLine {
                     harmonic: line.harmonic,
@@ -106,7 +109,11 @@ impl BusWrench {
                 continue;
             }
             let d = crate::bus::normalize(&q.direction);
-            let f = [-q.modal_mass * d[0], -q.modal_mass * d[1], -q.modal_mass * d[2]];
+            let f = [
+                -q.modal_mass * d[0],
+                -q.modal_mass * d[1],
+                -q.modal_mass * d[2],
+            ];
             *mw = ModeWrench {
                 active: true,
                 per_qdd: about_com(&q.attach, &f, &[0.0; 3]),
@@ -235,7 +242,10 @@ mod tests {
         let w = bw.at(0.37, &d.state().flutter);
         let f = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
         assert!((f - p.rwa_static_imbalance * om * om).abs() < 1e-12 * f);
-        assert!(w[2].abs() < 1e-15 * f, "radial force has no axial part for a z axis");
+        assert!(
+            w[2].abs() < 1e-15 * f,
+            "radial force has no axial part for a z axis"
+        );
         let rf = cross(&p.rwa_mount, &[w[0], w[1], w[2]]);
         for k in 0..3 {
             assert!((w[3 + k] - rf[k]).abs() < 1e-15);
@@ -243,6 +253,9 @@ mod tests {
         // A wheel on the payload pushes the payload, not the bus.
         p.rwa_on_payload = true;
         let d = Disturbance::new(&p, 0.0).unwrap();
-        assert_eq!(BusWrench::new(&p, &d).at(0.37, &d.state().flutter), [0.0; 6]);
+        assert_eq!(
+            BusWrench::new(&p, &d).at(0.37, &d.state().flutter),
+            [0.0; 6]
+        );
     }
 }

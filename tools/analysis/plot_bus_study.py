@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The spacecraft-bus study's plot: payload acceleration in one-third-octave bands, one-way
-(prescribed base) beside two-way (free bus), per spacecraft, with the ISS limit. Reads
-bus_bands.csv from the report folder, writes bus_bands.png next to it."""
+(prescribed base) beside two-way (free bus), per platform (rows) and spacecraft (columns),
+with the ISS limit. Reads bus_bands.csv from the report folder, writes bus_bands.png next
+to it."""
 
 import csv
 import os
@@ -17,9 +18,12 @@ OUT = sys.argv[1] if len(sys.argv) > 1 else "report"
 with open(os.path.join(OUT, "bus_bands.csv"), newline="") as f:
     rows = list(csv.DictReader(f))
 crafts = list(dict.fromkeys(r["spacecraft"] for r in rows))
-fig, axs = plt.subplots(1, len(crafts), figsize=(7 * len(crafts), 5.5), squeeze=False)
-for ax, c in zip(axs[0], crafts):
-    sel = [r for r in rows if r["spacecraft"] == c]
+setups = list(dict.fromkeys(r["platform"] for r in rows))
+fig, axs = plt.subplots(len(setups), len(crafts), figsize=(7 * len(crafts), 5 * len(setups)),
+                        squeeze=False)
+for (i, s), (j, c) in [((i, s), (j, c)) for i, s in enumerate(setups) for j, c in enumerate(crafts)]:
+    ax = axs[i][j]
+    sel = [r for r in rows if r["spacecraft"] == c and r["platform"] == s]
     f = [float(r["f_centre"]) for r in sel]
     ax.loglog(f, [float(r["one_way_ug"]) for r in sel], "o-", color="tab:blue",
               label="one-way: prescribed base (built-in rigid bus)")
@@ -28,7 +32,7 @@ for ax, c in zip(axs[0], crafts):
     fl = np.logspace(0, np.log10(300), 300)
     ax.loglog(fl, np.where(fl <= 100, 16 * fl, 1600), "r-", lw=2,
               label="ISS isolated-payload limit")
-    ax.set_title(f"{c}: payload acceleration, wheel at 3000 rpm")
+    ax.set_title(f"{c}\n{s}", fontsize=10)
     ax.set_xlabel("one-third-octave band centre (Hz)")
     ax.set_ylabel("band RMS, worst axis (µg)")
     ax.grid(True, which="both", alpha=0.3)

@@ -430,7 +430,10 @@ mod tests {
             })
             .collect();
         // a.y is read with a.u from before; a.u is written last, from b.y of this point.
-        assert_eq!(order, ["get a", "set b", "get b", "set c", "get c", "set a"]);
+        assert_eq!(
+            order,
+            ["get a", "set b", "get b", "set c", "get c", "set a"]
+        );
         // Two independent loops: two lags. A loop-free graph: none.
         let mut g2 = PortGraph::new(&["a", "b"]);
         g2.connect(0, "y", 0, "u");

@@ -17,7 +17,9 @@ const MODELS: [&str; 4] = [
 ];
 
 fn scratch(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bus-loop").join(name);
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("bus-loop")
+        .join(name);
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
@@ -122,7 +124,9 @@ fn momentum_run(ssp: &Path, d: &Path, h: f64, alg: Algorithm, stop: f64) -> Drif
     ] {
         o.params.push((k.into(), v.into()));
     }
-    for n in ["x", "y", "z", "rx", "ry", "rz", "vx", "vy", "vz", "wx", "wy", "wz"] {
+    for n in [
+        "x", "y", "z", "rx", "ry", "rz", "vx", "vy", "vz", "wx", "wy", "wz",
+    ] {
         o.record.push(format!("plant.payload_{n}"));
     }
     for n in ["px", "py", "pz", "hx", "hy", "hz"] {
@@ -166,14 +170,26 @@ fn momentum_of_bus_and_payload_through_the_cosimulation() {
         }
     }
     let get = |h: f64, alg: Algorithm| &table.iter().find(|r| r.0 == h && r.1 == alg).unwrap().2;
-    let (gs4, gs3) = (get(1e-4, Algorithm::GaussSeidel), get(1e-3, Algorithm::GaussSeidel));
+    let (gs4, gs3) = (
+        get(1e-4, Algorithm::GaussSeidel),
+        get(1e-3, Algorithm::GaussSeidel),
+    );
     let (j4, j3) = (get(1e-4, Algorithm::Jacobi), get(1e-3, Algorithm::Jacobi));
     // The momentum really moved to the bus: the test is not of a system at rest.
     assert!((gs4.bus_share - 1.0).abs() < 1e-3, "{}", gs4.bus_share);
     // Gauss–Seidel at the paper's step: conserved to 1e-4 of the scale.
-    assert!(gs4.p_max < 1e-4 && gs4.h_max < 1e-4, "{} {}", gs4.p_max, gs4.h_max);
+    assert!(
+        gs4.p_max < 1e-4 && gs4.h_max < 1e-4,
+        "{} {}",
+        gs4.p_max,
+        gs4.h_max
+    );
     // First order in h: ten times the step, about ten times the error.
-    for (a, b) in [(gs3.p_rate, gs4.p_rate), (gs3.h_rate, gs4.h_rate), (j3.p_max, j4.p_max)] {
+    for (a, b) in [
+        (gs3.p_rate, gs4.p_rate),
+        (gs3.h_rate, gs4.h_rate),
+        (j3.p_max, j4.p_max),
+    ] {
         assert!((5.0..20.0).contains(&(a / b)), "{a} / {b}");
     }
     // Jacobi's stale reaction in the first steps costs far more on the way.
@@ -198,7 +214,10 @@ fn algebraic_loops_are_reported_and_lagged() {
         conns.push((format!("a.payload_{n}"), format!("b.base_{n}")));
         conns.push((format!("b.payload_{n}"), format!("a.base_{n}")));
     }
-    let c: Vec<(&str, &str)> = conns.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect();
+    let c: Vec<(&str, &str)> = conns
+        .iter()
+        .map(|(a, b)| (a.as_str(), b.as_str()))
+        .collect();
     let src = plant.to_str().unwrap();
     let text = common::ssd(&[("a", src), ("b", src)], &c, "");
     let p = d.join("loop.ssd");
@@ -208,7 +227,10 @@ fn algebraic_loops_are_reported_and_lagged() {
     assert!(sys.gauss_seidel().is_err());
     let rep = cosim::info::loop_report(&sys);
     println!("{rep}");
-    assert!(rep.contains("algebraic loop:") && rep.contains("Gauss–Seidel lags"), "{rep}");
+    assert!(
+        rep.contains("algebraic loop:") && rep.contains("Gauss–Seidel lags"),
+        "{rep}"
+    );
     let mut o = Options {
         stop_time: Some(0.01),
         step: 1e-4,
