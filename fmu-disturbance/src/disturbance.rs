@@ -448,11 +448,13 @@ impl Disturbance {
         self.last_sample_reached(t).unwrap_or(u64::MAX)
     }
 
-    /// Advances the stateful sources to the last sample at or before `t`.
+    /// Advances the stateful sources to the last sample reached at `t` (never back). A
+    /// non-finite `t`, or one beyond 2⁵³ samples, leaves the state unchanged.
     pub fn advance_to(&mut self, t: f64) {
-        let target = self.sample_index_at(t);
-        if target > self.state.sample_index {
-            self.advance_samples(target - self.state.sample_index);
+        if let Some(target) = self.last_sample_reached(t) {
+            if target > self.state.sample_index {
+                self.advance_samples(target - self.state.sample_index);
+            }
         }
     }
 

@@ -7,8 +7,8 @@
 //! analytic sources are exact at every communication point; the stateful ones advance over the
 //! samples `t_k = t_start + k·T` reached in (t, t + h] and are held between samples, with a
 //! communication point within 1e-6·`sample_period` of `t_k` counting as `t_k`
-//! ([`crate::disturbance`], "Step rule"). A step whose end lies beyond 2⁵³ samples of the start
-//! is refused (nothing changes).
+//! ([`crate::disturbance`], "Step rule"). A step of more than 10⁶ samples is refused by the
+//! export layer before it runs (nothing changes).
 
 use crate::bus_wrench::BusWrench;
 use crate::disturbance::{OUTPUT_NAMES, OUTPUT_UNITS};
@@ -152,13 +152,6 @@ impl Model for SpacecraftDisturbance {
         h: f64,
         _log: &mut Logger,
     ) -> Result<(), ModelError> {
-        if self.core.last_sample_reached(t + h).is_none() {
-            return Err(ModelError::rejected(format!(
-                "the step ends at t = {} s, beyond 2^53 samples of sample_period = {} s from the start",
-                t + h,
-                self.core.sample_period()
-            )));
-        }
         self.core.step(t, h);
         self.t = t + h;
         Ok(())

@@ -69,3 +69,32 @@ fn whole_sample_steps_are_bit_identical_to_the_former_rule() {
         assert_eq!(got, want, "{name}: {got:#018x} vs golden {want:#018x}");
     }
 }
+
+#[test]
+fn the_tolerance_window_and_round_off_slivers() {
+    let d = Disturbance::new(&everything_on(), 0.0).unwrap();
+    let tol = 1e-6 * T;
+    assert_eq!(d.last_sample_reached(T - 0.5 * tol), Some(1));
+    assert_eq!(d.last_sample_reached(T - 2.0 * tol), Some(0));
+    assert_eq!(d.last_sample_reached(T + 0.5 * tol), Some(1));
+    assert_eq!(d.last_sample_reached(-1.0), Some(0));
+    assert_eq!(d.last_sample_reached(f64::NAN), None);
+    assert_eq!(d.last_sample_reached(1e300), None);
+    // OMSimulator's summed time: 10⁴ steps of T end 9.4e-14 s before 1 s
+    let mut d = Disturbance::new(&everything_on(), 0.0).unwrap();
+    let mut t = 0.0f64;
+    for _ in 0..10_000 {
+        assert_eq!(d.step(t, T), 1);
+        t += T;
+    }
+    assert_eq!(d.sample_index(), 10_000);
+    assert_eq!(d.step(t, 1.0 - t), 0, "the sliver takes no sample");
+    // steps between samples take none, the one that reaches a sample takes it
+    assert_eq!(d.step(1.0, 0.3 * T), 0);
+    assert_eq!(d.step(1.0 + 0.3 * T, 0.3 * T), 0);
+    assert_eq!(d.step(1.0 + 0.6 * T, 0.4 * T), 1);
+    // a non-finite time changes nothing
+    let before = d.state();
+    assert_eq!(d.step(t, f64::NAN), 0);
+    assert!(d.state().bits_eq(&before));
+}

@@ -38,6 +38,7 @@ extern "C" {
     fn fmi2ExitInitializationMode(c: *mut c_void) -> c_int;
     fn fmi2GetReal(c: *mut c_void, vr: *const u32, n: usize, v: *mut f64) -> c_int;
     fn fmi2SetReal(c: *mut c_void, vr: *const u32, n: usize, v: *const f64) -> c_int;
+    fn fmi2SetBoolean(c: *mut c_void, vr: *const u32, n: usize, v: *const c_int) -> c_int;
     fn fmi2DoStep(c: *mut c_void, t: f64, h: f64, nsp: c_int) -> c_int;
     fn fmi2GetFMUstate(c: *mut c_void, s: *mut *mut c_void) -> c_int;
     fn fmi2SetFMUstate(c: *mut c_void, s: *mut c_void) -> c_int;
@@ -77,6 +78,8 @@ extern "C" {
     fn fmi3ExitInitializationMode(c: *mut c_void) -> c_int;
     fn fmi3GetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *mut f64, nv: usize) -> c_int;
     fn fmi3SetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *const f64, nv: usize)
+        -> c_int;
+    fn fmi3SetBoolean(c: *mut c_void, vr: *const u32, n: usize, v: *const bool, nv: usize)
         -> c_int;
     fn fmi3DoStep(
         c: *mut c_void,
@@ -261,15 +264,26 @@ impl Fmu {
     /// Sets `params` in initialization mode and enters step mode at `t0`. Returns the status
     /// of exiting initialization mode.
     pub fn init(&self, t0: f64, params: &[(&str, f64)]) -> c_int {
+        self.init_with(t0, params, &[])
+    }
+
+    /// [`Fmu::init`] with Boolean parameters too.
+    pub fn init_with(&self, t0: f64, params: &[(&str, f64)], flags: &[(&str, bool)]) -> c_int {
         let names: Vec<&str> = params.iter().map(|p| p.0).collect();
         let values: Vec<f64> = params.iter().map(|p| p.1).collect();
         let vrs = self.vrs(&names);
+        let set_flags = || {
+            let names: Vec<&str> = flags.iter().map(|p| p.0).collect();
+            let vrs = self.vrs(&names);
+            assert_eq!(self.set_bool(&vrs, &flags.iter().map(|p| p.1).collect::<Vec<_>>()), OK);
+        };
         unsafe {
             match self.ver {
                 Ver::Two => {
                     assert_eq!(fmi2SetupExperiment(self.c, 0, 0.0, t0, 0, 0.0), OK);
                     assert_eq!(fmi2EnterInitializationMode(self.c), OK);
                     assert_eq!(self.set(&vrs, &values), OK, "{:?}", self.messages());
+                    set_flags();
                     fmi2ExitInitializationMode(self.c)
                 }
                 Ver::Three => {
@@ -278,6 +292,7 @@ impl Fmu {
                         OK
                     );
                     assert_eq!(self.set(&vrs, &values), OK, "{:?}", self.messages());
+                    set_flags();
                     fmi3ExitInitializationMode(self.c)
                 }
             }
@@ -290,6 +305,19 @@ impl Fmu {
             match self.ver {
                 Ver::Two => fmi2SetReal(self.c, vr.as_ptr(), vr.len(), v.as_ptr()),
                 Ver::Three => fmi3SetFloat64(self.c, vr.as_ptr(), vr.len(), v.as_ptr(), v.len()),
+            }
+        }
+    }
+
+    /// fmi2SetBoolean / fmi3SetBoolean.
+    pub fn set_bool(&self, vr: &[u32], v: &[bool]) -> c_int {
+        unsafe {
+            match self.ver {
+                Ver::Two => {
+                    let v: Vec<c_int> = v.iter().map(|b| c_int::from(*b)).collect();
+                    fmi2SetBoolean(self.c, vr.as_ptr(), vr.len(), v.as_ptr())
+                }
+                Ver::Three => fmi3SetBoolean(self.c, vr.as_ptr(), vr.len(), v.as_ptr(), v.len()),
             }
         }
     }
