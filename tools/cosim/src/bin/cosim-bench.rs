@@ -19,10 +19,10 @@
 //! Result files go to a temporary folder and are removed after each run.
 
 use clap::Parser;
-use cosim::output::{self, ResultSink, Threaded};
+use cosim::output::{self, thread_cpu_time, Threaded};
 use cosim::{Options, Simulation, SystemDescription};
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 #[derive(Parser)]
 #[command(
@@ -85,9 +85,17 @@ struct Bench {
     dir: PathBuf,
 }
 
+/// One run's cost per step: wall time, CPU time of the stepping thread, of the writer thread.
+#[derive(Clone, Copy, Default)]
+struct Cost {
+    wall: f64,
+    cpu: f64,
+    writer: f64,
+}
+
 impl Bench {
     /// One run of a variant: seconds per step.
-    fn run(&self, out: Out) -> Result<f64, String> {
+    fn run(&self, out: Out) -> Result<Cost, String> {
         let e = |e: cosim::Error| e.to_string();
         let mut o = self.base.clone();
         match out {
@@ -99,36 +107,46 @@ impl Bench {
         }
         let sys = cosim::System::new(&self.desc, self.desc.load_fmus().map_err(e)?).map_err(e)?;
         let mut sim = Simulation::new(&sys, &o).map_err(e)?;
-        let n = sim.n_steps();
-        let wall = match out {
-            Out::Floor => sim.bench_fmi_calls_only(n).map_err(e)?,
+        let n = sim.n_steps() as f64;
+        let cpu0 = thread_cpu_time().unwrap_or_default();
+        let start = Instant::now();
+        let mut writer = Duration::ZERO;
+        match out {
+            Out::Floor => {
+                sim.bench_fmi_calls_only(sim.n_steps()).map_err(e)?;
+            }
             Out::None => {
-                let start = Instant::now();
                 sim.run_into(&mut output::CsvWriter::new(std::io::sink()))
                     .map_err(e)?;
-                start.elapsed()
             }
             Out::Few(ext, th) | Out::All(ext, th) => {
                 let path = self.dir.join(format!("cosim-bench-{}.{ext}", std::process::id()));
                 let r = run_to_file(&mut sim, &path, th);
                 let _ = std::fs::remove_file(&path);
-                r?
+                writer = r?;
             }
-        };
-        Ok(wall.as_secs_f64() / n as f64)
+        }
+        let wall = start.elapsed();
+        let cpu = thread_cpu_time().unwrap_or_default().saturating_sub(cpu0);
+        Ok(Cost {
+            wall: wall.as_secs_f64() / n,
+            cpu: cpu.as_secs_f64() / n,
+            writer: writer.as_secs_f64() / n,
+        })
     }
 }
 
-fn run_to_file(sim: &mut Simulation, path: &Path, threaded: bool) -> Result<std::time::Duration, String> {
-    let start = Instant::now();
+/// Runs to a result file; returns the writer thread's CPU time (zero without one).
+fn run_to_file(sim: &mut Simulation, path: &Path, threaded: bool) -> Result<Duration, String> {
     let sink = output::open(path).map_err(|e| e.to_string())?;
-    let mut sink: Box<dyn ResultSink> = if threaded {
-        Box::new(Threaded::new(sink))
-    } else {
-        sink
-    };
+    if threaded {
+        let mut t = Threaded::new(sink);
+        sim.run_into(&mut t).map_err(|e| e.to_string())?;
+        return Ok(t.writer_cpu_time());
+    }
+    let mut sink = sink;
     sim.run_into(sink.as_mut()).map_err(|e| e.to_string())?;
-    Ok(start.elapsed())
+    Ok(Duration::ZERO)
 }
 
 fn main() -> Result<(), String> {
@@ -175,44 +193,56 @@ fn main() -> Result<(), String> {
     ];
     if let Some(k) = a.only {
         let v = *variants.get(k).ok_or(format!("--only {k}: there are {} variants", variants.len()))?;
-        let s = bench.run(v)?;
-        println!("{}: {:.3} µs/step", v.label(), s * 1e6);
+        let c = bench.run(v)?;
+        println!("{}: {:.3} µs/step", v.label(), c.wall * 1e6);
         return Ok(());
     }
-    let mut best = vec![f64::INFINITY; variants.len()];
-    let mut all: Vec<Vec<f64>> = vec![Vec::new(); variants.len()];
+    let mut runs: Vec<Vec<Cost>> = vec![Vec::new(); variants.len()];
     bench.run(Out::None)?; // warm-up: page cache, lazy symbol binding
     for _ in 0..a.rounds {
         for (k, v) in variants.iter().enumerate() {
-            let s = bench.run(*v)?;
-            best[k] = best[k].min(s);
-            all[k].push(s);
+            runs[k].push(bench.run(*v)?);
         }
     }
-    report(&a, &bench, &variants, &best, &all);
+    report(&a, &bench, &variants, &runs);
     Ok(())
 }
 
-fn report(a: &Args, b: &Bench, variants: &[Out], best: &[f64], all: &[Vec<f64>]) {
+/// The smallest of a field over the runs.
+fn best(runs: &[Cost], f: impl Fn(&Cost) -> f64) -> f64 {
+    runs.iter().map(f).fold(f64::INFINITY, f64::min)
+}
+
+fn report(a: &Args, b: &Bench, variants: &[Out], runs: &[Vec<Cost>]) {
     let us = |x: f64| x * 1e6;
     println!("system:  {}", b.desc.file);
     println!(
-        "run:     {} steps of {} s, best of {} rounds (spread: slowest/best)",
+        "run:     {} steps of {} s, best of {} rounds; wall time, and CPU time of the stepping \
+         thread (and of the writer thread); spread: slowest/best wall",
         a.steps, a.step, a.rounds
     );
     println!("few:     {}", b.few.join(", "));
-    let floor = best[0];
-    let none = best[1];
-    println!("{:<58} {:>9} {:>9} {:>9} {:>7}", "variant", "µs/step", "×floor", "×no-out", "spread");
+    let floor = (best(&runs[0], |c| c.wall), best(&runs[0], |c| c.cpu));
+    let none = (best(&runs[1], |c| c.wall), best(&runs[1], |c| c.cpu));
+    println!(
+        "{:<56} {:>8} {:>7} {:>7} | {:>8} {:>7} {:>7} {:>7} | {:>6}",
+        "variant (µs per step)", "wall", "×floor", "×none", "CPU", "×floor", "×none", "writer", "spread"
+    );
     for (k, v) in variants.iter().enumerate() {
-        let slow = all[k].iter().cloned().fold(0.0, f64::max);
+        let (w, c) = (best(&runs[k], |c| c.wall), best(&runs[k], |c| c.cpu));
+        let wr = best(&runs[k], |c| c.writer);
+        let slow = runs[k].iter().map(|c| c.wall).fold(0.0, f64::max);
         println!(
-            "{:<58} {:>9.3} {:>9.3} {:>9.3} {:>7.2}",
+            "{:<56} {:>8.3} {:>7.3} {:>7.3} | {:>8.3} {:>7.3} {:>7.3} {:>7} | {:>6.2}",
             v.label(),
-            us(best[k]),
-            best[k] / floor,
-            best[k] / none,
-            slow / best[k]
+            us(w),
+            w / floor.0,
+            w / none.0,
+            us(c),
+            c / floor.1,
+            c / none.1,
+            if wr > 0.0 { format!("{:.3}", us(wr)) } else { "-".into() },
+            slow / w
         );
     }
 }

@@ -15,7 +15,7 @@ mod thread;
 
 pub use self::csv::{format_f64, CsvWriter};
 pub use self::parquet::ParquetWriter;
-pub use self::thread::Threaded;
+pub use self::thread::{thread_cpu_time, Threaded};
 
 use std::io;
 use std::path::Path;

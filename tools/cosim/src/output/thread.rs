@@ -3,8 +3,19 @@
 
 use super::{ResultSink, RowBlock, Schema};
 use std::io;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::sync::Arc;
 use std::thread::JoinHandle;
+use std::time::Duration;
+
+/// CPU time the calling thread has run (Linux: `/proc/thread-self/schedstat`), for benchmarks.
+#[must_use]
+pub fn thread_cpu_time() -> Option<Duration> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(Duration::from_nanos(ns))
+}
 
 /// Full blocks in flight at most (besides the one being filled and the one being written).
 const IN_FLIGHT: usize = 2;
@@ -22,13 +33,19 @@ pub struct Threaded {
     /// Empty blocks ready to be swapped in.
     spare: Vec<RowBlock>,
     handle: Option<JoinHandle<()>>,
+    /// CPU time of the writer thread in ns, set when it ends.
+    cpu_ns: Arc<AtomicU64>,
 }
 
 impl Threaded {
     pub fn new(mut sink: Box<dyn ResultSink + Send>) -> Threaded {
         let (to, from) = sync_channel::<Msg>(IN_FLIGHT);
         let (give, back) = sync_channel::<io::Result<RowBlock>>(IN_FLIGHT + 2);
+        let cpu_ns = Arc::new(AtomicU64::new(0));
+        let cpu = Arc::clone(&cpu_ns);
         let handle = std::thread::spawn(move || {
+            let start = thread_cpu_time().unwrap_or_default();
+            let _on_exit = CpuOnExit(cpu, start);
             for m in from {
                 let r = match m {
                     Msg::Begin(s) => sink.begin(&s).map(|()| RowBlock::default()),
@@ -45,7 +62,14 @@ impl Threaded {
             back,
             spare: Vec::new(),
             handle: Some(handle),
+            cpu_ns,
         }
+    }
+
+    /// CPU time the writer thread used (after `finish`).
+    #[must_use]
+    pub fn writer_cpu_time(&self) -> Duration {
+        Duration::from_nanos(self.cpu_ns.load(Ordering::SeqCst))
     }
 
     fn send(&mut self, m: Msg) -> io::Result<()> {
@@ -63,6 +87,16 @@ impl Threaded {
             self.spare.push(b);
         }
         Ok(())
+    }
+}
+
+/// Stores the thread's CPU time when the writer thread ends.
+struct CpuOnExit(Arc<AtomicU64>, Duration);
+
+impl Drop for CpuOnExit {
+    fn drop(&mut self) {
+        let used = thread_cpu_time().unwrap_or_default().saturating_sub(self.1);
+        self.0.store(used.as_nanos() as u64, Ordering::SeqCst);
     }
 }
 
