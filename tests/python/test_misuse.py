@@ -116,21 +116,29 @@ SAMPLED = [p for p in all_fmus() if _is_controller(p)]
 
 
 @pytest.mark.parametrize("fmu", SAMPLED or [None], ids=lambda p: f"{p.parent.name}/{p.stem}" if p else "none")
-def test_controller_rejects_a_step_that_is_not_whole_samples(fmu, opened):
-    """The controllers reject h != n·T inside the model's step (not as an argument check), so
-    the instance enters the FMI Error state, from which FMI allows recovery by setting a state
-    saved before: the test checks the rejection, the message, and that recovery."""
+def test_controller_accepts_steps_that_are_not_whole_samples(fmu, opened):
+    """A step that is no multiple of sample_period is not a misuse: the controllers accept any
+    h > 0 (samples stay on the grid t_k = k·T, the control is held between them), including
+    the round-off sliver a master summing time takes, and a misuse after it is still refused
+    without harming the instance."""
     if fmu is None:
         pytest.fail("no controller FMU (with sample_period) under target/fmu", pytrace=False)
     o = opened(fmu)
+    if "skyhook_damping" in o.var:
+        o.set_real(["skyhook_damping"], [50.0])  # else the passive controller's force is 0
     o.initialize(0.0)
     T = float(o.var["sample_period"].start)
-    saved = o.fmu.getFMUState()
-    errs = rejected(o, lambda: o.do_step(0.0, 1.5 * T), "not a whole number of sample periods")
-    assert any("1.5" in m or "1.4999" in m for m in errs), errs
-    o.fmu.setFMUState(saved)
-    o.fmu.freeFMUState(saved)
-    o.do_step(0.0, 2 * T)  # a whole number of samples is accepted after the recovery
-    o.do_step(2 * T, T)
-    forces = o.get_real([f"leg_force_{i}" for i in range(1, 7)])
-    assert all(math.isfinite(f) for f in forces)
+    legs = [f"leg_force_{i}" for i in range(1, 7)]
+    measured = "payload_x" if "payload_vx" not in o.var else "payload_vx"
+    o.set_real([measured], [1e-4])
+    o.do_step(0.0, 1.5 * T)           # samples 0 and 1; 1.5·T lies between samples
+    held = o.get_real(legs)
+    o.set_real([measured], [2e-4])
+    assert o.get_real(legs) == held   # between samples the output holds the last sample's control
+    o.do_step(1.5 * T, 0.5 * T - 1e-15)  # ends within 1e-6·T of t_2: counts as t_2
+    at_sample = o.get_real(legs)
+    assert at_sample != held          # at a sample instant: u_2 of the inputs set now, at once
+    assert all(math.isfinite(f) for f in at_sample)
+    rejected(o, lambda: o.do_step(0.0, T), "contiguous")
+    t = 2 * T - 1e-15
+    o.do_step(t, T)
