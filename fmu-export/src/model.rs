@@ -10,7 +10,7 @@ use crate::values::Values;
 pub struct ModelError {
     pub message: String,
     /// The model refused the call before changing anything (a bad argument such as a step
-    /// that is not a whole number of samples): the instance stays usable. Otherwise the
+    /// that would need more internal steps than allowed): the instance stays usable. Otherwise the
     /// failure puts the instance into the standard's error state.
     pub rejected: bool,
 }
