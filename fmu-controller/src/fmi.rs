@@ -1,8 +1,9 @@
 //! One generic FMU wrapper for every sampled controller (feature `fmi`): the controller
-//! interface of `shared/interface.md` — inputs `payload_*` (and `ref_*`, `payload_v*` as the
-//! law reads them), outputs `leg_force_1..6` with direct feedthrough, the platform parameters
-//! under the plant's names, and the law's own parameters. Each controller FMU crate is then one
-//! line: `fmu_export::export_fmu!(ControllerFmu<Ladrc>);`.
+//! interface of `interface.md` — inputs `payload_*` and `ref_*` (declared by every
+//! controller), `payload_v*` when the law reads them; outputs `leg_force_1..6` with direct
+//! feedthrough on the inputs the law reads; the platform parameters under the plant's names,
+//! and the law's own parameters. Each controller FMU crate is then one line:
+//! `fmu_export::export_fmu!(ControllerFmu<Ladrc>);`.
 
 use crate::io::{Inputs, INPUT_NAMES, OUTPUT_NAMES};
 use crate::sampled::Saturation;
@@ -287,7 +288,11 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
 
     /// One law sample per `sample_period`: the layer bounds the samples of one doStep.
     fn internal_steps(&self, h: f64) -> Option<fmu_export::InternalSteps> {
-        Some(fmu_export::InternalSteps::of(h, "sample_period", self.ctrl.clock().period()))
+        Some(fmu_export::InternalSteps::of(
+            h,
+            "sample_period",
+            self.ctrl.clock().period(),
+        ))
     }
 
     fn save_state(&self, w: &mut StateWriter) {

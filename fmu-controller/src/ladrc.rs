@@ -22,8 +22,8 @@ use crate::decoupling::Decoupling;
 use crate::error::{positive, ControllerError};
 use crate::eso::{EsoDiscretisation, EsoState, MeasurementHold};
 use crate::io::{clamp_forces, Inputs, Sample, DOF};
-use crate::stability::UnstableTuning;
 use crate::sampled::{write_f64s, ParamSpec, SampleLaw, Sampled, WordReader};
+use crate::stability::UnstableTuning;
 
 /// LADRC parameters (interface names; the platform parameters come separately).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -40,5 +40,5 @@ pub use ladrc::{Ladrc, LadrcController, LadrcParams, LadrcState, LADRC_PARAMETER
 pub use noise::SensorNoise;
 pub use passive::{Passive, PassiveController, PassiveParams, PassiveState, PASSIVE_PARAMETERS};
 pub use pd::{Pd, PdController, PdParams, PdState, PD_PARAMETERS};
-pub use stability::UnstableTuning;
 pub use sampled::{ParamSpec, SampleLaw, Sampled, Saturation, Snapshot, WordReader};
+pub use stability::UnstableTuning;

@@ -22,8 +22,8 @@ use crate::decoupling::Decoupling;
 use crate::error::{positive, ControllerError};
 use crate::io::{clamp_forces, Inputs, Sample, DOF};
 use crate::ladrc::gains;
-use crate::stability::UnstableTuning;
 use crate::sampled::{write_f64s, ParamSpec, SampleLaw, Sampled, WordReader};
+use crate::stability::UnstableTuning;
 
 /// PD parameters (interface names).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -224,7 +224,10 @@ impl SampleLaw for Pd {
     }
 
     fn unstable_tuning(&self) -> Option<UnstableTuning> {
-        crate::stability::check_pd(self.params.omega_c * self.params.sample_period, self.params.xi)
+        crate::stability::check_pd(
+            self.params.omega_c * self.params.sample_period,
+            self.params.xi,
+        )
     }
 
     fn demanded_forces(&self, inputs: &Inputs) -> [f64; DOF] {

@@ -53,7 +53,10 @@ pub struct UnstableTuning {
 
 impl fmt::Display for UnstableTuning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "tuning outside the stable range of the discrete design: ")?;
+        write!(
+            f,
+            "tuning outside the stable range of the discrete design: "
+        )?;
         if let Some(to) = self.theta_o {
             write!(f, "omega_o*T = {to}, ")?;
         }
@@ -215,14 +218,38 @@ mod tests {
             5,
             5,
             &[
-                0.9 * c, -0.9 * s, 0.0, 0.0, 0.0, //
-                0.9 * s, 0.9 * c, 0.0, 0.0, 0.0, //
-                0.0, 0.0, 0.95, 1.0, 0.0, //
-                0.0, 0.0, 0.0, 0.95, 0.0, //
-                0.0, 0.0, 0.0, 0.0, 0.0,
+                0.9 * c,
+                -0.9 * s,
+                0.0,
+                0.0,
+                0.0, //
+                0.9 * s,
+                0.9 * c,
+                0.0,
+                0.0,
+                0.0, //
+                0.0,
+                0.0,
+                0.95,
+                1.0,
+                0.0, //
+                0.0,
+                0.0,
+                0.0,
+                0.95,
+                0.0, //
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
             ],
         );
-        assert!((spectral_radius(&m) - 0.95).abs() < 1e-12, "{}", spectral_radius(&m));
+        assert!(
+            (spectral_radius(&m) - 0.95).abs() < 1e-12,
+            "{}",
+            spectral_radius(&m)
+        );
         assert!((spectral_radius(&(m * 2.0)) - 1.9).abs() < 1e-12);
         assert_eq!(spectral_radius(&DMatrix::zeros(3, 3)), 0.0);
         let nil = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
@@ -249,7 +276,10 @@ mod tests {
         // double control pole e^{−ω_c T}.
         let design = (-100.0f64 * 1e-4).exp();
         println!("rho = {rho}, e^(-omega_c T) = {design}");
-        assert!(rho < 1.0 && (rho - design).abs() < 1e-3, "{rho} vs {design}");
+        assert!(
+            rho < 1.0 && (rho - design).abs() < 1e-3,
+            "{rho} vs {design}"
+        );
         assert!(check_ladrc(&disc, 100.0, 1.0).is_none());
     }
 }

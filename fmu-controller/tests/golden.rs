@@ -97,12 +97,36 @@ fn whole_sample_steps_are_bit_identical_to_the_former_rule() {
     };
     let noise = Some(SensorNoise::isotropic(1e-9, 7));
     let cases: [(&str, u64, u64); 10] = [
-        ("ladrc h=T", run(ladrc(LadrcParams::default(), None), 1, 2000), 0x5374171511b1d0ee),
-        ("ladrc h=4T", run(ladrc(LadrcParams::default(), None), 4, 500), 0x986e57136fc21b08),
-        ("ladrc saturating h=T", run(ladrc(saturating, None), 1, 2000), 0x7bbba9a8df039609),
-        ("ladrc saturating h=3T", run(ladrc(saturating, None), 3, 700), 0x0fcf4e72d71fc47c),
-        ("ladrc noise h=T", run(ladrc(LadrcParams::default(), noise), 1, 2000), 0x2c522b00298bba33),
-        ("ladrc noise h=5T", run(ladrc(LadrcParams::default(), noise), 5, 400), 0xbca9513d31f8b9ed),
+        (
+            "ladrc h=T",
+            run(ladrc(LadrcParams::default(), None), 1, 2000),
+            0x5374171511b1d0ee,
+        ),
+        (
+            "ladrc h=4T",
+            run(ladrc(LadrcParams::default(), None), 4, 500),
+            0x986e57136fc21b08,
+        ),
+        (
+            "ladrc saturating h=T",
+            run(ladrc(saturating, None), 1, 2000),
+            0x7bbba9a8df039609,
+        ),
+        (
+            "ladrc saturating h=3T",
+            run(ladrc(saturating, None), 3, 700),
+            0x0fcf4e72d71fc47c,
+        ),
+        (
+            "ladrc noise h=T",
+            run(ladrc(LadrcParams::default(), noise), 1, 2000),
+            0x2c522b00298bba33,
+        ),
+        (
+            "ladrc noise h=5T",
+            run(ladrc(LadrcParams::default(), noise), 5, 400),
+            0xbca9513d31f8b9ed,
+        ),
         ("pd h=T", run(pd(), 1, 2000), 0x391534d21b0ddd7b),
         ("pd h=4T", run(pd(), 4, 500), 0x78a76e13ec2ca7cc),
         ("skyhook h=T", run(skyhook(), 1, 2000), 0x319e2ba5abe6af4a),

@@ -4,9 +4,7 @@
 //! samples, and the saturation record. (Whole-sample steps: `golden.rs`; the same rules through
 //! the C API: the FMU crates' `fmi_timing` tests.)
 
-use fmu_controller::{
-    Inputs, Ladrc, LadrcController, LadrcParams, Pd, PdParams, Sampled, DOF,
-};
+use fmu_controller::{Inputs, Ladrc, LadrcController, LadrcParams, Pd, PdParams, Sampled, DOF};
 use stewart::PlatformParams;
 
 const T: f64 = 1e-4;
@@ -39,7 +37,11 @@ fn half_sample_steps_hold_the_output_and_sample_on_the_grid() {
         a.set_inputs(&pose(t));
         b.set_inputs(&pose(t));
         let ua = a.leg_forces();
-        assert_eq!(ua.map(f64::to_bits), b.leg_forces().map(f64::to_bits), "k = {k}");
+        assert_eq!(
+            ua.map(f64::to_bits),
+            b.leg_forces().map(f64::to_bits),
+            "k = {k}"
+        );
         assert!(b.at_sample());
         assert_eq!(b.do_step(t, 0.5 * T).unwrap(), 1);
         assert!(!b.at_sample());
@@ -114,7 +116,10 @@ fn float_summed_time_and_the_final_sliver_take_no_extra_sample() {
     assert_eq!(k, 10_000);
     assert_eq!(a.clock().index(), 10_000);
     let (sa, sb) = (a.snapshot(), b.snapshot());
-    assert_eq!((sa.law, sa.sample_index, sa.at_sample), (sb.law, sb.sample_index, sb.at_sample));
+    assert_eq!(
+        (sa.law, sa.sample_index, sa.at_sample),
+        (sb.law, sb.sample_index, sb.at_sample)
+    );
     // the outputs at t = 1 are u_10000 of the inputs set there, for both
     a.set_inputs(&pose(1.0));
     b.set_inputs(&pose(1.0));
@@ -186,7 +191,11 @@ fn tunables_between_samples_act_from_the_next_sample() {
     assert!(c.at_sample());
     let u = c.leg_forces();
     c.set_tunable("omega_c", 100.0).unwrap();
-    assert_ne!(c.leg_forces(), u, "at a sample instant the gains act at once");
+    assert_ne!(
+        c.leg_forces(),
+        u,
+        "at a sample instant the gains act at once"
+    );
 }
 
 #[test]

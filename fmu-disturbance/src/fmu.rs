@@ -159,7 +159,11 @@ impl Model for SpacecraftDisturbance {
 
     /// One sample per `sample_period`: the layer bounds the samples of one doStep.
     fn internal_steps(&self, h: f64) -> Option<fmu_export::InternalSteps> {
-        Some(fmu_export::InternalSteps::of(h, "sample_period", self.core.sample_period()))
+        Some(fmu_export::InternalSteps::of(
+            h,
+            "sample_period",
+            self.core.sample_period(),
+        ))
     }
 
     fn save_state(&self, w: &mut StateWriter) {

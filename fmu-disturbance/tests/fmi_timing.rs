@@ -15,7 +15,11 @@ const T: f64 = 1e-4;
 
 /// The stateful sources on (random, flutter with a sustained mode, a repeating thermal snap)
 /// and the base sine: as FMU parameters and as the core's.
-fn sources() -> (Vec<(&'static str, f64)>, Vec<(&'static str, bool)>, DisturbanceParams) {
+fn sources() -> (
+    Vec<(&'static str, f64)>,
+    Vec<(&'static str, bool)>,
+    DisturbanceParams,
+) {
     let reals = vec![
         ("random_f_low", 2.0),
         ("random_f_high", 200.0),
@@ -64,7 +68,12 @@ impl Run {
     fn new(ver: Ver) -> Self {
         let (reals, flags, p) = sources();
         let fmu = Fmu::new(ver, "disturbance");
-        assert_eq!(fmu.init_with(0.0, &reals, &flags), OK, "{:?}", fmu.messages());
+        assert_eq!(
+            fmu.init_with(0.0, &reals, &flags),
+            OK,
+            "{:?}",
+            fmu.messages()
+        );
         let vrs = fmu.vrs(&OUTPUT_NAMES);
         let mut r = Self {
             fmu,
@@ -98,7 +107,13 @@ impl Run {
 
     fn step(&mut self, h: f64) {
         let s = self.fmu.step(self.t, h);
-        assert_eq!(s, OK, "doStep({:?}, {h:e}): {:?}", self.t, self.fmu.messages());
+        assert_eq!(
+            s,
+            OK,
+            "doStep({:?}, {h:e}): {:?}",
+            self.t,
+            self.fmu.messages()
+        );
         self.t += h;
         self.check();
     }
@@ -115,7 +130,11 @@ fn float_summed_time_ending_in_a_round_off_sliver() {
         assert_eq!(r.reference.sample_index(), 10_000, "t = {:?}", r.t);
         r.step(1.0 - r.t);
         assert_eq!(r.t, 1.0);
-        assert_eq!(r.reference.sample_index(), 10_000, "the sliver takes no sample");
+        assert_eq!(
+            r.reference.sample_index(),
+            10_000,
+            "the sliver takes no sample"
+        );
         // 10⁶ steps of T/10 summed to 10 s: a 2.1e-10 s sliver at the end
         let mut r = Run::new(ver);
         let mut n = 0u64;
@@ -140,7 +159,11 @@ fn steps_of_half_and_two_and_a_half_samples() {
             for _ in 0..(4000.0 / m) as u64 {
                 r.step(m * T);
             }
-            println!("{ver:?}: h = {m}·T to t = {:.4} s: sample {}", r.t, r.reference.sample_index());
+            println!(
+                "{ver:?}: h = {m}·T to t = {:.4} s: sample {}",
+                r.t,
+                r.reference.sample_index()
+            );
         }
     }
 }
@@ -156,7 +179,9 @@ fn random_step_sequence_and_state_replay() {
         // a state saved between samples replays the next 1000 steps bit for bit
         let saved = r.fmu.save();
         let (t0, ref0) = (r.t, r.reference.clone());
-        let hs: Vec<f64> = (0..1000).map(|_| rng.log_uniform(1e-3 * T, 2.0 * T)).collect();
+        let hs: Vec<f64> = (0..1000)
+            .map(|_| rng.log_uniform(1e-3 * T, 2.0 * T))
+            .collect();
         let mut first = Vec::new();
         for h in &hs {
             r.step(*h);
@@ -188,7 +213,10 @@ fn a_step_of_more_than_a_million_samples_is_refused_and_changes_nothing() {
         r.step(2.5 * T);
         assert_ne!(r.fmu.step(r.t, 1e300), OK);
         let msgs = r.fmu.messages();
-        assert!(msgs.iter().any(|(_, m)| m.contains("sample_period")), "{msgs:?}");
+        assert!(
+            msgs.iter().any(|(_, m)| m.contains("sample_period")),
+            "{msgs:?}"
+        );
         r.check();
         r.step(T);
     }

@@ -60,7 +60,11 @@ fn whole_sample_steps_are_bit_identical_to_the_former_rule() {
         ("h=T", golden_run(0.0, 1, 3000), 0x8f5be8af95aa70d5),
         ("h=7T", golden_run(0.0, 7, 430), 0x7b5703a621fd0d21),
         ("h=10T", golden_run(0.0, 10, 300), 0x1150aad8bd2c94f9),
-        ("h=T from 0.25 s", golden_run(0.25, 1, 3000), 0x3e15848a16c4c40f),
+        (
+            "h=T from 0.25 s",
+            golden_run(0.25, 1, 3000),
+            0x3e15848a16c4c40f,
+        ),
     ];
     for (name, got, _) in cases {
         println!("{name}: {got:#018x}");

@@ -32,7 +32,11 @@ fn random_step_sequence() {
 #[test]
 fn declares_every_controller_input_and_ignores_pose_and_reference() {
     let inputs = capi::names_with_causality("input");
-    assert_eq!(inputs, fmu_controller::INPUT_NAMES, "pose, reference, then velocity");
+    assert_eq!(
+        inputs,
+        fmu_controller::INPUT_NAMES,
+        "pose, reference, then velocity"
+    );
     for ver in capi::VERSIONS {
         let fmu = capi::Fmu::new(ver, "passive");
         assert_eq!(fmu.init(0.0, SKYHOOK), capi::OK);

@@ -165,7 +165,10 @@ impl<L: ControllerLaw> Lockstep<L> {
 
 /// Max |pose| of the core alone on the product grid t = k·h (the reference of the bounds).
 pub fn reference_max_pose<L: ControllerLaw>(params: &[(&str, f64)], h: f64, steps: u64) -> f64 {
-    let law = L::build(&PlatformParams::default(), &|n| param(params, L::PARAMETERS, n)).unwrap();
+    let law = L::build(&PlatformParams::default(), &|n| {
+        param(params, L::PARAMETERS, n)
+    })
+    .unwrap();
     let mut core = Sampled::new(law, 0.0).unwrap();
     let mut plant = TestPlant::new();
     let mut max: f64 = 0.0;
@@ -206,9 +209,16 @@ pub fn float_summed_time<L: ControllerLaw>(params: &[(&str, f64)]) {
         };
         let after = read(&l);
         l.fmu.restore(before);
-        assert_eq!(read(&l), after, "{ver:?}: the sliver changed the controller");
+        assert_eq!(
+            read(&l),
+            after,
+            "{ver:?}: the sliver changed the controller"
+        );
         l.fmu.free_state(before);
-        println!("{ver:?}: h = T to 1 s: 10000 steps + sliver {:e} s, all OK", 1.0 - t);
+        println!(
+            "{ver:?}: h = T to 1 s: 10000 steps + sliver {:e} s, all OK",
+            1.0 - t
+        );
 
         let mut l = Lockstep::<L>::new(ver, params);
         let (n, last) = l.run_summed(0.1 * T, 10.0);
@@ -219,7 +229,10 @@ pub fn float_summed_time<L: ControllerLaw>(params: &[(&str, f64)]) {
             l.max_pose
         );
         assert_eq!(n, 1_000_001);
-        assert!(last > 0.0 && last < 1e-9, "ends in a round-off sliver: {last:e}");
+        assert!(
+            last > 0.0 && last < 1e-9,
+            "ends in a round-off sliver: {last:e}"
+        );
         assert!(l.max_pose.is_finite() && l.max_pose < 1.5 * reference + 1e-12);
     }
 }
@@ -328,8 +341,18 @@ pub fn warnings<L: ControllerLaw>(
             assert_eq!(l.fmu.step(t, T), OK);
             t += T;
         }
-        assert_eq!(count(&l.fmu, RANGE), 1, "once per instance: {:?}", l.fmu.warnings());
-        assert_eq!(count(&l.fmu, LIMIT), 1, "once per instance: {:?}", l.fmu.warnings());
+        assert_eq!(
+            count(&l.fmu, RANGE),
+            1,
+            "once per instance: {:?}",
+            l.fmu.warnings()
+        );
+        assert_eq!(
+            count(&l.fmu, LIMIT),
+            1,
+            "once per instance: {:?}",
+            l.fmu.warnings()
+        );
 
         let l = Lockstep::<L>::new(ver, &[]);
         assert!(l.fmu.warnings().is_empty(), "{:?}", l.fmu.warnings());
@@ -340,8 +363,18 @@ pub fn warnings<L: ControllerLaw>(
             (stable_value, 1),
             (unstable_value, 2),
         ] {
-            assert_eq!(l.fmu.set(&vr, &[value]), OK, "an unstable tuning is legal: {:?}", l.fmu.messages());
-            assert_eq!(count(&l.fmu, RANGE), expect, "{tunable} = {value}: {:?}", l.fmu.warnings());
+            assert_eq!(
+                l.fmu.set(&vr, &[value]),
+                OK,
+                "an unstable tuning is legal: {:?}",
+                l.fmu.messages()
+            );
+            assert_eq!(
+                count(&l.fmu, RANGE),
+                expect,
+                "{tunable} = {value}: {:?}",
+                l.fmu.warnings()
+            );
         }
         assert!(l.fmu.warnings()[0].contains("after a change of a tunable parameter"));
     }

@@ -32,8 +32,14 @@ extern "C" {
         l: c_int,
     ) -> *mut c_void;
     fn fmi2FreeInstance(c: *mut c_void);
-    fn fmi2SetupExperiment(c: *mut c_void, td: c_int, tol: f64, t0: f64, sd: c_int, t1: f64)
-        -> c_int;
+    fn fmi2SetupExperiment(
+        c: *mut c_void,
+        td: c_int,
+        tol: f64,
+        t0: f64,
+        sd: c_int,
+        t1: f64,
+    ) -> c_int;
     fn fmi2EnterInitializationMode(c: *mut c_void) -> c_int;
     fn fmi2ExitInitializationMode(c: *mut c_void) -> c_int;
     fn fmi2GetReal(c: *mut c_void, vr: *const u32, n: usize, v: *mut f64) -> c_int;
@@ -77,8 +83,7 @@ extern "C" {
     ) -> c_int;
     fn fmi3ExitInitializationMode(c: *mut c_void) -> c_int;
     fn fmi3GetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *mut f64, nv: usize) -> c_int;
-    fn fmi3SetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *const f64, nv: usize)
-        -> c_int;
+    fn fmi3SetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *const f64, nv: usize) -> c_int;
     fn fmi3SetBoolean(c: *mut c_void, vr: *const u32, n: usize, v: *const bool, nv: usize)
         -> c_int;
     fn fmi3DoStep(
@@ -134,7 +139,11 @@ unsafe extern "C" fn logger2(
     arg: *const c_char,
 ) {
     assert_eq!(CStr::from_ptr(fmt).to_str().unwrap(), "%s");
-    push(env, status, CStr::from_ptr(arg).to_string_lossy().into_owned());
+    push(
+        env,
+        status,
+        CStr::from_ptr(arg).to_string_lossy().into_owned(),
+    );
 }
 
 unsafe extern "C" fn logger3(
@@ -143,7 +152,11 @@ unsafe extern "C" fn logger3(
     _cat: *const c_char,
     msg: *const c_char,
 ) {
-    push(env, status, CStr::from_ptr(msg).to_string_lossy().into_owned());
+    push(
+        env,
+        status,
+        CStr::from_ptr(msg).to_string_lossy().into_owned(),
+    );
 }
 
 /// FMI version of an instance.
@@ -275,7 +288,10 @@ impl Fmu {
         let set_flags = || {
             let names: Vec<&str> = flags.iter().map(|p| p.0).collect();
             let vrs = self.vrs(&names);
-            assert_eq!(self.set_bool(&vrs, &flags.iter().map(|p| p.1).collect::<Vec<_>>()), OK);
+            assert_eq!(
+                self.set_bool(&vrs, &flags.iter().map(|p| p.1).collect::<Vec<_>>()),
+                OK
+            );
         };
         unsafe {
             match self.ver {
@@ -371,7 +387,10 @@ impl Fmu {
                     assert_eq!(fmi2GetFMUstate(self.c, &mut s), OK);
                     assert_eq!(fmi2SerializedFMUstateSize(self.c, s, &mut n), OK);
                     let mut b = vec![0u8; n];
-                    assert_eq!(fmi2SerializeFMUstate(self.c, s, b.as_mut_ptr().cast(), n), OK);
+                    assert_eq!(
+                        fmi2SerializeFMUstate(self.c, s, b.as_mut_ptr().cast(), n),
+                        OK
+                    );
                     assert_eq!(fmi2FreeFMUstate(self.c, &mut s), OK);
                     let mut d = std::ptr::null_mut();
                     assert_eq!(

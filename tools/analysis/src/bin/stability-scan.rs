@@ -216,26 +216,44 @@ fn main() {
             );
         }
     }
-    println!("\nLADRC, ω_c·T = 0.01, ξ = 1: stable range of ω_o·T for each b0 (the plant's b is 1)");
+    println!(
+        "\nLADRC, ω_c·T = 0.01, ξ = 1: stable range of ω_o·T for each b0 (the plant's b is 1)"
+    );
     for b0 in [0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0] {
         for kind in PlantKind::ALL {
             let iv = stable_intervals(lo, hi, &|x| ladrc_radius(kind, ladrc(x, 0.01, b0)) < 1.0);
-            println!("  b0 = {b0:<5} {:<34} ω_o·T ∈ {}", kind.name(), show(&iv, hi));
+            println!(
+                "  b0 = {b0:<5} {:<34} ω_o·T ∈ {}",
+                kind.name(),
+                show(&iv, hi)
+            );
         }
     }
     println!("\nLADRC, paper bandwidths (ω_o·T 0.1, ω_c·T 0.01): stable range of b0");
     for kind in PlantKind::ALL {
-        let iv = stable_intervals(1e-3, 1e3, &|b0| ladrc_radius(kind, ladrc(0.1, 0.01, b0)) < 1.0);
+        let iv = stable_intervals(1e-3, 1e3, &|b0| {
+            ladrc_radius(kind, ladrc(0.1, 0.01, b0)) < 1.0
+        });
         println!("  {:<34} b0 ∈ {}", kind.name(), show(&iv, 1e3));
     }
     println!("\nThe controllers' own check (one channel, ideal plant; fmu_controller::stability):");
-    for (theta_c, b0) in [(1e-3, 1.0), (1e-2, 1.0), (0.1, 1.0), (0.5, 1.0), (1e-2, 0.2), (1e-2, 5.0)] {
+    for (theta_c, b0) in [
+        (1e-3, 1.0),
+        (1e-2, 1.0),
+        (0.1, 1.0),
+        (0.5, 1.0),
+        (1e-2, 0.2),
+        (1e-2, 5.0),
+    ] {
         let iv = stable_intervals(lo, hi, &|x| {
             let p = ladrc(x, theta_c, b0);
             let disc = fmu_controller::EsoDiscretisation::new(p.omega_o, T, b0).expect("disc");
             fmu_controller::stability::check_ladrc(&disc, p.omega_c, p.xi).is_none()
         });
-        println!("  ω_c·T = {theta_c:<6} b0 = {b0:<4} ω_o·T ∈ {}", show(&iv, hi));
+        println!(
+            "  ω_c·T = {theta_c:<6} b0 = {b0:<4} ω_o·T ∈ {}",
+            show(&iv, hi)
+        );
     }
     println!("\nPD: stable range of ω_c·T for each ξ");
     for xi in [0.5, 0.7, 1.0, 2.0] {
@@ -251,7 +269,11 @@ fn main() {
                     },
                 ) < 1.0
             });
-            println!("  ξ = {xi:<4} {:<34} ω_c·T ∈ {}", kind.name(), show(&iv, 10.0));
+            println!(
+                "  ξ = {xi:<4} {:<34} ω_c·T ∈ {}",
+                kind.name(),
+                show(&iv, 10.0)
+            );
         }
     }
     let _ = Ladrc::MODEL_NAME;
