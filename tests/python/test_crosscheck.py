@@ -50,13 +50,32 @@ def test_systems_for_finds_both_versions(pair):
     assert got == [("fmi2", pair["fmi2"]), ("fmi3", pair["fmi3"])]
 
 
-def test_crosscheck_agrees_on_the_oscillator_system(pair, cosim_exe):
-    rep = crosscheck(str(pair["fmi3"]), ["--step", "0.01", "--param", "driver.k=45"], cosim=cosim_exe)
+def test_crosscheck_agrees_on_the_oscillator_system(pair, cosim_exe, tmp_path):
+    rep = crosscheck(str(pair["fmi3"]), ["--step", "0.01", "--param", "driver.k=45"], cosim=cosim_exe,
+                     keep=tmp_path)
     assert rep.ok, rep.text()
-    assert [w for w, _ in rep.comparisons] == ["fmi2 Rust vs fmpy", "fmi3 Rust vs fmpy",
-                                               "fmi2 vs fmi3 (fmpy)"]
+    assert [w for w, _ in rep.comparisons] == [
+        "fmi2 Rust vs fmpy", "fmi2 Rust CSV vs Parquet", "fmi3 Rust vs fmpy",
+        "fmi3 Rust CSV vs Parquet", "fmi2 vs fmi3 (fmpy)"]
     for _, c in rep.comparisons:
-        assert len(c.diffs) == 7 and c.worst.ratio == 0.0  # the same numbers bit for bit
+        assert len(c.diffs) == 7 and c.worst.ratio == 0.0 and c.bit_identical, c.summary()
+    # The same bits give the same text: both write the shortest round-trip form alike.
+    for v in ("fmi2", "fmi3"):
+        rust = (tmp_path / f"coupled_{v}_rust.csv").read_bytes()
+        assert len(rust) > 1000 and rust == (tmp_path / f"coupled_{v}_fmpy.csv").read_bytes()
+
+
+def test_format_f64_is_the_shortest_round_trip_text():
+    from maglev_cosim.results import format_f64
+    cases = [(0.0, "0.0"), (-0.0, "-0.0"), (1e-3, "0.001"), (1.5e-5, "0.000015"),
+             (1e-5, "0.00001"), (9.9e-6, "9.9e-6"), (123.0, "123.0"),
+             (1e15, "1000000000000000.0"), (1e16, "1e+16"), (-2.5e-300, "-2.5e-300"),
+             (0.1 + 0.2, "0.30000000000000004"), (5e-324, "5e-324"), (float("nan"), "NaN"),
+             (float("inf"), "inf"), (float("-inf"), "-inf")]
+    for x, text in cases:
+        assert format_f64(x) == text, x
+        if x == x:
+            assert float(text) == x and np.signbit(float(text)) == np.signbit(x)
 
 
 def test_crosscheck_cli_passes_and_reports_the_worst_signal(pair, cosim_exe):
@@ -64,7 +83,7 @@ def test_crosscheck_cli_passes_and_reports_the_worst_signal(pair, cosim_exe):
                         "--step", "0.01", "--stop-time", "0.5", "--cosim", str(cosim_exe)],
                        cwd=ROOT, capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert r.stdout.count("agree to 1e-12") == 3 and "worst" in r.stdout, r.stdout
+    assert r.stdout.count("agree to 1e-12") == 5 and "worst" in r.stdout, r.stdout
 
 
 def test_crosscheck_fails_on_disagreement(pair, cosim_exe, tmp_path):
@@ -74,6 +93,8 @@ def test_crosscheck_fails_on_disagreement(pair, cosim_exe, tmp_path):
 import subprocess, sys
 r = subprocess.run([{str(cosim_exe)!r}] + sys.argv[1:])
 out = sys.argv[sys.argv.index("--output") + 1]
+if not out.endswith(".csv"):
+    sys.exit(r.returncode)
 lines = open(out).read().splitlines()
 col = lines[0].split(",").index("driven.v")
 rows = [lines[0]]

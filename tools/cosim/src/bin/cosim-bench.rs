@@ -13,13 +13,15 @@
 //!   prepared buffers) and every doStep;
 //! - no output: `cosim` writing rows only at the start and the end;
 //! - the `--record` signals (default: the first three outputs) at every step, CSV and Parquet;
-//! - every output at every step, CSV and Parquet, written on the stepping thread and through a
-//!   writer thread.
+//! - every output at every step, CSV and Parquet.
+//!
+//! Beside the wall time it prints the CPU time of the stepping thread (Linux), which a machine
+//! shared with other work disturbs much less.
 //!
 //! Result files go to a temporary folder and are removed after each run.
 
 use clap::Parser;
-use cosim::output::{self, thread_cpu_time, Threaded};
+use cosim::output;
 use cosim::{Options, Simulation, SystemDescription};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -62,18 +64,17 @@ struct Args {
 enum Out {
     Floor,
     None,
-    Few(&'static str, bool),
-    All(&'static str, bool),
+    Few(&'static str),
+    All(&'static str),
 }
 
 impl Out {
     fn label(self) -> String {
-        let th = |t: bool| if t { ", writer thread" } else { "" };
         match self {
             Out::Floor => "FMI-call floor (gets, sets, doSteps only)".into(),
             Out::None => "cosim, no output".into(),
-            Out::Few(e, t) => format!("cosim, few signals every step, {e}{}", th(t)),
-            Out::All(e, t) => format!("cosim, every output every step, {e}{}", th(t)),
+            Out::Few(e) => format!("cosim, few signals every step, {e}"),
+            Out::All(e) => format!("cosim, every output every step, {e}"),
         }
     }
 }
@@ -85,12 +86,18 @@ struct Bench {
     dir: PathBuf,
 }
 
-/// One run's cost per step: wall time, CPU time of the stepping thread, of the writer thread.
+/// CPU time the calling thread has run (Linux: `/proc/thread-self/schedstat`).
+fn thread_cpu_time() -> Option<Duration> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(Duration::from_nanos(ns))
+}
+
+/// One run's cost per step: wall time, CPU time of the stepping thread.
 #[derive(Clone, Copy, Default)]
 struct Cost {
     wall: f64,
     cpu: f64,
-    writer: f64,
 }
 
 impl Bench {
@@ -110,7 +117,6 @@ impl Bench {
         let n = sim.n_steps() as f64;
         let cpu0 = thread_cpu_time().unwrap_or_default();
         let start = Instant::now();
-        let mut writer = Duration::ZERO;
         match out {
             Out::Floor => {
                 sim.bench_fmi_calls_only(sim.n_steps()).map_err(e)?;
@@ -119,11 +125,11 @@ impl Bench {
                 sim.run_into(&mut output::CsvWriter::new(std::io::sink()))
                     .map_err(e)?;
             }
-            Out::Few(ext, th) | Out::All(ext, th) => {
+            Out::Few(ext) | Out::All(ext) => {
                 let path = self.dir.join(format!("cosim-bench-{}.{ext}", std::process::id()));
-                let r = run_to_file(&mut sim, &path, th);
+                let r = run_to_file(&mut sim, &path);
                 let _ = std::fs::remove_file(&path);
-                writer = r?;
+                r?;
             }
         }
         let wall = start.elapsed();
@@ -131,22 +137,14 @@ impl Bench {
         Ok(Cost {
             wall: wall.as_secs_f64() / n,
             cpu: cpu.as_secs_f64() / n,
-            writer: writer.as_secs_f64() / n,
         })
     }
 }
 
-/// Runs to a result file; returns the writer thread's CPU time (zero without one).
-fn run_to_file(sim: &mut Simulation, path: &Path, threaded: bool) -> Result<Duration, String> {
-    let sink = output::open(path).map_err(|e| e.to_string())?;
-    if threaded {
-        let mut t = Threaded::new(sink);
-        sim.run_into(&mut t).map_err(|e| e.to_string())?;
-        return Ok(t.writer_cpu_time());
-    }
-    let mut sink = sink;
+fn run_to_file(sim: &mut Simulation, path: &Path) -> Result<(), String> {
+    let mut sink = output::open(path).map_err(|e| e.to_string())?;
     sim.run_into(sink.as_mut()).map_err(|e| e.to_string())?;
-    Ok(Duration::ZERO)
+    Ok(())
 }
 
 fn main() -> Result<(), String> {
@@ -184,12 +182,10 @@ fn main() -> Result<(), String> {
     let variants = [
         Out::Floor,
         Out::None,
-        Out::Few("csv", false),
-        Out::Few("parquet", false),
-        Out::All("csv", false),
-        Out::All("parquet", false),
-        Out::All("csv", true),
-        Out::All("parquet", true),
+        Out::Few("csv"),
+        Out::Few("parquet"),
+        Out::All("csv"),
+        Out::All("parquet"),
     ];
     if let Some(k) = a.only {
         let v = *variants.get(k).ok_or(format!("--only {k}: there are {} variants", variants.len()))?;
@@ -217,23 +213,22 @@ fn report(a: &Args, b: &Bench, variants: &[Out], runs: &[Vec<Cost>]) {
     let us = |x: f64| x * 1e6;
     println!("system:  {}", b.desc.file);
     println!(
-        "run:     {} steps of {} s, best of {} rounds; wall time, and CPU time of the stepping \
-         thread (and of the writer thread); spread: slowest/best wall",
+        "run:     {} steps of {} s, best of {} rounds; wall time and CPU time of the stepping \
+         thread; spread: slowest/best wall",
         a.steps, a.step, a.rounds
     );
     println!("few:     {}", b.few.join(", "));
     let floor = (best(&runs[0], |c| c.wall), best(&runs[0], |c| c.cpu));
     let none = (best(&runs[1], |c| c.wall), best(&runs[1], |c| c.cpu));
     println!(
-        "{:<56} {:>8} {:>7} {:>7} | {:>8} {:>7} {:>7} {:>7} | {:>6}",
-        "variant (µs per step)", "wall", "×floor", "×none", "CPU", "×floor", "×none", "writer", "spread"
+        "{:<48} {:>8} {:>7} {:>7} | {:>8} {:>7} {:>7} | {:>6}",
+        "variant (µs per step)", "wall", "×floor", "×none", "CPU", "×floor", "×none", "spread"
     );
     for (k, v) in variants.iter().enumerate() {
         let (w, c) = (best(&runs[k], |c| c.wall), best(&runs[k], |c| c.cpu));
-        let wr = best(&runs[k], |c| c.writer);
         let slow = runs[k].iter().map(|c| c.wall).fold(0.0, f64::max);
         println!(
-            "{:<56} {:>8.3} {:>7.3} {:>7.3} | {:>8.3} {:>7.3} {:>7.3} {:>7} | {:>6.2}",
+            "{:<48} {:>8.3} {:>7.3} {:>7.3} | {:>8.3} {:>7.3} {:>7.3} | {:>6.2}",
             v.label(),
             us(w),
             w / floor.0,
@@ -241,7 +236,6 @@ fn report(a: &Args, b: &Bench, variants: &[Out], runs: &[Vec<Cost>]) {
             us(c),
             c / floor.1,
             c / none.1,
-            if wr > 0.0 { format!("{:.3}", us(wr)) } else { "-".into() },
             slow / w
         );
     }

@@ -11,11 +11,9 @@
 
 mod csv;
 mod parquet;
-mod thread;
 
 pub use self::csv::{format_f64, CsvWriter};
 pub use self::parquet::ParquetWriter;
-pub use self::thread::{thread_cpu_time, Threaded};
 
 use std::io;
 use std::path::Path;
@@ -135,7 +133,7 @@ impl Format {
 }
 
 /// Creates the result file `path` in the format of its extension.
-pub fn open(path: &Path) -> io::Result<Box<dyn ResultSink + Send>> {
+pub fn open(path: &Path) -> io::Result<Box<dyn ResultSink>> {
     let f = std::fs::File::create(path)?;
     Ok(match Format::of(path) {
         Format::Csv => Box::new(CsvWriter::new(f)),

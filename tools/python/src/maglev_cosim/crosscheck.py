@@ -130,18 +130,21 @@ def crosscheck(arg: str, run_args: Sequence[str], eps: float = 1e-12,
             try:
                 run_rust(exe, sysp, run_args, a)
                 run_python(sysp, run_args, b)
-                if _have_pyarrow():
-                    run_rust(exe, sysp, run_args, pq)
             except Exception as e:  # noqa: BLE001
                 rep.errors.append(f"{sysp}: {e}")
                 continue
             rep.comparisons.append((f"{label} Rust vs fmpy", compare_files(a, b, eps)))
-            if pq.is_file():
-                c = compare_files(a, pq, eps)
+            py_results.append((label, b))
+            if _have_pyarrow():
+                try:
+                    run_rust(exe, sysp, run_args, pq)
+                    c = compare_files(a, pq, eps)
+                except Exception as e:  # noqa: BLE001
+                    rep.errors.append(f"{sysp} (Parquet): {e}")
+                    continue
                 if not c.bit_identical:
                     c.problems.append("the Parquet values are not bit-identical to the CSV's")
                 rep.comparisons.append((f"{label} Rust CSV vs Parquet", c))
-            py_results.append((label, b))
         if cross_version and len(py_results) == 2:
             (la, pa), (lb, pb) = py_results
             rep.comparisons.append((f"{la} vs {lb} (fmpy)", compare_files(pa, pb, eps)))
