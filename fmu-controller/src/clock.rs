@@ -102,7 +102,7 @@ impl SampleClock {
     #[must_use]
     pub fn first_not_passed(&self, t: f64) -> Option<u64> {
         let x = (t - self.t_start) / self.period - TIME_TOLERANCE;
-        if !(x < MAX_INDEX) {
+        if x.is_nan() || x >= MAX_INDEX {
             return None;
         }
         let tol = self.tolerance();

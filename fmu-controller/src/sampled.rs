@@ -327,9 +327,8 @@ impl<L: SampleLaw> Sampled<L> {
     fn measured(&self, k: u64) -> Inputs {
         let mut m = self.inputs;
         if let Some(n) = &self.noise {
-            let e = n.at(k);
-            for j in 0..DOF {
-                m.pose[j] += e[j];
+            for (p, e) in m.pose.iter_mut().zip(n.at(k)) {
+                *p += e;
             }
         }
         m

@@ -197,7 +197,7 @@ pub fn check_ladrc(disc: &EsoDiscretisation, omega_c: f64, xi: f64) -> Option<Un
     let rho = ladrc_spectral_radius(disc, kp, kd);
     // A NaN radius (never expected from finite matrices) counts as unstable: warn rather
     // than stay silent.
-    (!(rho < 1.0)).then_some(UnstableTuning {
+    (rho.is_nan() || rho >= 1.0).then_some(UnstableTuning {
         spectral_radius: rho,
         theta_o: Some(disc.omega_o() * disc.period()),
         theta_c: omega_c * disc.period(),

@@ -15,11 +15,13 @@ const T: f64 = 1e-4;
 
 /// The stateful sources on (random, flutter with a sustained mode, a repeating thermal snap)
 /// and the base sine: as FMU parameters and as the core's.
-fn sources() -> (
+type Sources = (
     Vec<(&'static str, f64)>,
     Vec<(&'static str, bool)>,
     DisturbanceParams,
-) {
+);
+
+fn sources() -> Sources {
     let reals = vec![
         ("random_f_low", 2.0),
         ("random_f_high", 200.0),
