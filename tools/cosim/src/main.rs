@@ -94,7 +94,7 @@ struct RunArgs {
     /// Base communication step h.
     #[arg(long)]
     step: f64,
-    /// Result CSV.
+    /// Result file: Parquet for a .parquet file, else CSV.
     #[arg(long, short)]
     output: PathBuf,
     #[arg(long, value_enum, default_value = "gauss-seidel")]

@@ -1,6 +1,7 @@
 //! The co-simulation master: fixed communication step, Gauss–Seidel (default) or Jacobi,
 //! components at their own (multiple) steps, CSV inputs, parameter overrides, optional
-//! error control by step doubling with FMU-state rollback, CSV results.
+//! error control by step doubling with FMU-state rollback, results as CSV or Parquet
+//! ([`crate::output`]).
 //!
 //! # Exact semantics
 //!
@@ -25,8 +26,14 @@
 //!    An algebraic loop (a cycle of direct feedthrough across components) is run by lagging
 //!    one of its connections, with a warning: that input is written last, so the outputs that
 //!    depend on it directly are read with its value from t_{n−1} ([`crate::graph`]).
-//! 2. the recorded variables are read and, at output points (n a multiple of the output
-//!    interval / h, and n = N), a row is written;
+//! 2. at output points (n a multiple of the output interval / h, and n = N) a row of the
+//!    recorded variables is written. They are read by the exchange's own reads
+//!    ([`crate::exchange`]): a recorded output the exchange reads after the last write of an
+//!    input it depends on directly is taken from the master's buffer; the others are added to
+//!    the last read of their component that comes after every write of an input they depend on
+//!    directly (variables other than outputs count as depending on every input), or to one
+//!    read of the component after the schedule. So each component is read once per kind per
+//!    batch of the schedule, and its recorded-only variables only at output points;
 //! 3. every component doStep(t_n, h) (if n < N).
 //!
 //! A component with its own step H_c = m·h (m integer) takes part only at its own points
@@ -44,7 +51,12 @@
 //! warning.
 //!
 //! No allocation happens in the stepping loop: values move through value-reference vectors and
-//! buffers prepared at set-up.
+//! buffers prepared at set-up, and rows go to the result writer in blocks of
+//! [`crate::output::BLOCK_ROWS`].
+//!
+//! Set-up ([`Simulation::new`]) runs in stages, each its own function: the time grid
+//! (`Timing`), the components' own steps, error control, the exchange plan with the recording
+//! laid onto it, the parameter settings, the instances, the CSV inputs; then initialization.
 
 use crate::error::{Error, Result};
 use crate::fmu::{Fmu, Instance, LogLevel, StepOutcome, ValueKind};
