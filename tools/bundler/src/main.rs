@@ -20,6 +20,8 @@ const FMU_PACKAGES: &[&str] = &[
     "fmu-controller-passive",
     "spacecraft-disturbance",
     "spacecraft-bus",
+    // The controller template of examples/controllers/rust-template (docs/controllers.md).
+    "leg-damper",
 ];
 
 fn main() -> ExitCode {

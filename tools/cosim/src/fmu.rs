@@ -189,6 +189,82 @@ pub fn preload_from_env() -> Result<()> {
     .clone()
 }
 
+/// The model description of an FMU, read from its archive without unpacking or loading the
+/// binary (what `cosim info` shows: it needs no libpython for a pythonfmu FMU).
+pub struct Description {
+    /// The `.fmu` as given, for messages.
+    pub file: String,
+    pub md: ModelDescription,
+    pub version: FmiVersion,
+}
+
+/// Parses a model description and checks it has a Co-Simulation interface.
+fn parse_description(file: &str, xml: &str) -> Result<(ModelDescription, FmiVersion)> {
+    let at = |e: model_description::Error| {
+        Error::new(file, format!("modelDescription.xml: {}", e.element), e.problem)
+    };
+    let md = ModelDescription::from_xml(xml).map_err(at)?;
+    let version = model_description::detect_version(xml).map_err(at)?;
+    if md.co_simulation.is_none() {
+        return Err(Error::new(
+            file,
+            "modelDescription.xml: fmiModelDescription/CoSimulation",
+            "the FMU has no Co-Simulation interface (Model Exchange only FMUs are not supported)",
+        ));
+    }
+    Ok((md, version))
+}
+
+impl Description {
+    /// Reads `modelDescription.xml` out of an `.fmu` archive.
+    pub fn read(path: impl AsRef<Path>) -> Result<Description> {
+        use std::io::Read;
+        let path = path.as_ref();
+        let file = path.display().to_string();
+        let f = std::fs::File::open(path).map_err(|e| io_err(&file, "", "cannot open", e))?;
+        let mut zip =
+            zip::ZipArchive::new(f).map_err(|e| io_err(&file, "", "not a zip archive", e))?;
+        let mut xml = String::new();
+        zip.by_name("modelDescription.xml")
+            .map_err(|_| Error::new(&file, "modelDescription.xml", "missing from the archive"))?
+            .read_to_string(&mut xml)
+            .map_err(|e| io_err(&file, "modelDescription.xml", "cannot read", e))?;
+        let (md, version) = parse_description(&file, &xml)?;
+        Ok(Description { file, md, version })
+    }
+
+    /// The unit of a variable (its own, else its type definition's).
+    #[must_use]
+    pub fn unit_of(&self, v: &ScalarVariable) -> Option<String> {
+        crate::connectors::unit_of(&self.md, v)
+    }
+
+    /// Inputs of the model, in model-description order.
+    pub fn inputs(&self) -> impl Iterator<Item = &ScalarVariable> {
+        self.md
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+    }
+
+    /// Outputs of the model, in model-description order.
+    pub fn outputs(&self) -> impl Iterator<Item = &ScalarVariable> {
+        self.md
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+    }
+
+    /// Whether output `out` depends directly on input `inp` (undeclared: yes).
+    #[must_use]
+    pub fn output_depends_on(&self, out: u32, inp: u32) -> bool {
+        match self.md.output_unknown(out) {
+            None => true,
+            Some(u) => u.depends_on(inp),
+        }
+    }
+}
+
 impl Fmu {
     /// Unzips, parses and loads an FMU. Errors name the file, the element (a model-description
     /// location, the binary's path or a function name) and the problem.
@@ -225,26 +301,9 @@ impl Fmu {
         }
         let xml = std::fs::read_to_string(&md_path)
             .map_err(|e| io_err(&file, "modelDescription.xml", "cannot read", e))?;
-        let md = ModelDescription::from_xml(&xml).map_err(|e| {
-            Error::new(
-                &file,
-                format!("modelDescription.xml: {}", e.element),
-                e.problem,
-            )
-        })?;
-        let version = model_description::detect_version(&xml).map_err(|e| {
-            Error::new(
-                &file,
-                format!("modelDescription.xml: {}", e.element),
-                e.problem,
-            )
-        })?;
+        let (md, version) = parse_description(&file, &xml)?;
         let Some(cs) = &md.co_simulation else {
-            return Err(Error::new(
-                &file,
-                "modelDescription.xml: fmiModelDescription/CoSimulation",
-                "the FMU has no Co-Simulation interface (Model Exchange only FMUs are not supported)",
-            ));
+            unreachable!("parse_description checks the Co-Simulation interface")
         };
         let model_identifier = cs.model_identifier.clone();
         let platform = version.linux_platform();
@@ -276,14 +335,18 @@ impl Fmu {
         // The resources folder is passed to the FMU in any case: create it when absent.
         let _ = std::fs::create_dir_all(dir.path().join("resources"));
         preload_from_env()?;
+        if crate::python::is_pythonfmu(dir.path(), &md) {
+            crate::python::preload_libpython()?;
+        }
         // SAFETY: loading a library runs its initialisers; that is what an FMU importer does.
         let lib = unsafe { Library::open(Some(&so), RTLD_NOW | RTLD_LOCAL) }.map_err(|e| {
             let text = chain(&e);
             let hint = if text.contains("undefined symbol: Py")
                 || text.contains("undefined symbol: _Py")
             {
-                " (the binary expects the host to provide libpython, as pythonfmu FMUs do: \
-                 run with --preload /path/to/libpython3.X.so or COSIM_PRELOAD)"
+                " (the binary expects the host to provide libpython, as pythonfmu FMUs do, and \
+                 no Python with a shared libpython was found: set COSIM_PYTHON to one, or run \
+                 with --preload /path/to/libpython3.X.so or COSIM_PRELOAD)"
             } else {
                 ""
             };
@@ -1030,7 +1093,7 @@ impl Instance {
     #[cold]
     fn step_fail(&self, func: &str, st: c_int, t: f64, h: f64) -> Error {
         let mut e = self.fail(func, st);
-        e.element = format!("{} at t = {t:e}, step {h:e}", e.element);
+        e.element = format!("{} at t = {t} s, step {h} s", e.element);
         e
     }
 

@@ -1,7 +1,7 @@
 //! `cosim info` and `cosim check`, of an FMU or of a system (its algebraic loops included).
 
 use crate::error::Result;
-use crate::fmu::{Fmu, Instance, LogLevel};
+use crate::fmu::{Description, Fmu, Instance, LogLevel};
 use crate::graph::Step;
 use crate::master::{Options, Simulation, System};
 use crate::ssp::SystemDescription;
@@ -19,9 +19,20 @@ fn start_str(s: &Option<Start>) -> String {
     }
 }
 
-/// What an FMU declares: version, capabilities, variables, output dependencies.
+/// What a loaded FMU declares: as [`describe_description`].
 #[must_use]
 pub fn describe(fmu: &Fmu) -> String {
+    describe_description(&Description {
+        file: fmu.file.clone(),
+        md: fmu.md.clone(),
+        version: fmu.version,
+    })
+}
+
+/// What an FMU declares: version, capabilities, variables, output dependencies. Reads the
+/// model description only (`cosim info` loads no binary).
+#[must_use]
+pub fn describe_description(fmu: &Description) -> String {
     let mut s = String::new();
     header(&mut s, fmu);
     co_simulation(&mut s, fmu);
@@ -51,7 +62,7 @@ fn version_name(v: FmiVersion) -> &'static str {
 }
 
 /// File, version, names, token and the optional descriptive attributes.
-fn header(s: &mut String, fmu: &Fmu) {
+fn header(s: &mut String, fmu: &Description) {
     let md = &fmu.md;
     let _ = writeln!(s, "file:             {}", fmu.file);
     let _ = writeln!(
@@ -75,7 +86,7 @@ fn header(s: &mut String, fmu: &Fmu) {
 }
 
 /// The Co-Simulation capabilities and the default experiment.
-fn co_simulation(s: &mut String, fmu: &Fmu) {
+fn co_simulation(s: &mut String, fmu: &Description) {
     if let Some(cs) = &fmu.md.co_simulation {
         let _ = writeln!(
             s,
@@ -130,18 +141,27 @@ fn co_simulation(s: &mut String, fmu: &Fmu) {
 
 /// One line per variable: name, value reference, type, causality, variability, initial,
 /// unit, start.
-fn variables(s: &mut String, fmu: &Fmu) {
+fn variables(s: &mut String, fmu: &Description) {
     let md = &fmu.md;
     let _ = writeln!(s, "variables ({}):", md.variables.len());
+    // Columns as wide as their longest entry, so that long names keep the table aligned.
+    let w = md.variables.iter().map(|v| v.name.chars().count()).max().unwrap_or(0).max(28);
+    let wu = md
+        .variables
+        .iter()
+        .map(|v| fmu.unit_of(v).map_or(0, |u| u.chars().count()))
+        .max()
+        .unwrap_or(0)
+        .max(8);
     let _ = writeln!(
         s,
-        "  {:<28} {:>6} {:<11} {:<20} {:<11} {:<10} {:<8} start",
+        "  {:<w$} {:>6} {:<11} {:<20} {:<11} {:<10} {:<wu$} start",
         "name", "vr", "type", "causality", "variability", "initial", "unit"
     );
     for v in &md.variables {
         let _ = writeln!(
             s,
-            "  {:<28} {:>6} {:<11} {:<20} {:<11} {:<10} {:<8} {}",
+            "  {:<w$} {:>6} {:<11} {:<20} {:<11} {:<10} {:<wu$} {}",
             v.name,
             v.value_reference,
             format!("{:?}", v.var_type),
@@ -155,7 +175,7 @@ fn variables(s: &mut String, fmu: &Fmu) {
 }
 
 /// Each output with the inputs it depends on directly (and any other declared dependency).
-fn dependencies(s: &mut String, fmu: &Fmu) {
+fn dependencies(s: &mut String, fmu: &Description) {
     let md = &fmu.md;
     let inputs: Vec<_> = fmu.inputs().collect();
     let outputs: Vec<_> = fmu.outputs().collect();

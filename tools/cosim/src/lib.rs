@@ -22,6 +22,7 @@ pub mod info;
 pub mod input;
 pub mod master;
 pub mod output;
+pub mod python;
 pub mod pack;
 pub mod ssp;
 mod xml;

@@ -204,8 +204,8 @@ fn info(fmu: &Path, preload: &[PathBuf]) -> Result<(), cosim::Error> {
         let desc = SystemDescription::load(fmu, &[])?;
         print!("{}", cosim::info::describe_system(&desc)?);
     } else {
-        let f = cosim::Fmu::load(fmu)?;
-        print!("{}", cosim::info::describe(&f));
+        let d = cosim::fmu::Description::read(fmu)?;
+        print!("{}", cosim::info::describe_description(&d));
     }
     Ok(())
 }
@@ -219,16 +219,9 @@ fn check(fmu: &Path, preload: &[PathBuf], step: Option<f64>, log: Log) -> Result
     } else {
         cosim::info::check(fmu, step, log.into())
     };
-    match result {
-        Ok(s) => {
-            println!("{s}");
-            Ok(())
-        }
-        Err(e) => {
-            println!("FAILED {e}");
-            Err(e)
-        }
-    }
+    // One line per outcome: OK on stdout, or the error once (by main, on stderr).
+    println!("{}", result?);
+    Ok(())
 }
 
 fn pack(a: PackArgs) -> Result<(), cosim::Error> {

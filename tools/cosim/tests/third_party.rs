@@ -111,19 +111,19 @@ fn pythonfmu_fmu_runs_in_a_system() {
         .unwrap();
     assert!(st.success(), "pythonfmu build failed");
     let py = d.join("PyGain.fmu");
-    // pythonfmu binaries take libpython from the host: preload it, and let the embedded
-    // interpreter find the pythonfmu package of the venv.
+    // pythonfmu binaries take libpython from the host: cosim recognises the FMU and loads the
+    // libpython of the project's environment itself (module cosim::python), no --preload.
+    let env = cosim::python::find().expect("a Python with a shared libpython");
     let lib = python_out(
         "import sysconfig,os;print(os.path.join(sysconfig.get_config_var('LIBDIR'),sysconfig.get_config_var('LDLIBRARY')))",
     );
-    let site = python_out("import site;print(site.getsitepackages()[0])");
-    std::env::set_var("PYTHONPATH", &site);
-    let e = match cosim::Fmu::load(&py) {
-        Err(e) => e,
-        Ok(_) => panic!("a pythonfmu FMU should not load before libpython"),
-    };
-    assert!(e.problem.contains("--preload"), "{e}");
-    cosim::fmu::preload(Path::new(&lib)).unwrap();
+    assert_eq!(
+        std::fs::canonicalize(&env.libpython).unwrap(),
+        std::fs::canonicalize(&lib).unwrap()
+    );
+    if let Err(e) = cosim::Fmu::load(&py) {
+        panic!("a pythonfmu FMU loads without --preload: {e}");
+    }
     let osc = fmu_path("fmi2", "Oscillator");
     let text = format!(
         r#"<?xml version="1.0" encoding="UTF-8"?>
