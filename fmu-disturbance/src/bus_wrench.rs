@@ -15,7 +15,9 @@
 //! - each flutter mode: F = −m_e q̈ d at `flutter_k_attach_*`, with the mode's state at the
 //!   current sample;
 //! - thermal snaps act through the flutter modes (they kick q̇ or move u), so they are in the
-//!   flutter force at the array's attachment points.
+//!   flutter force at the array's attachment points;
+//! - the quasi-steady acceleration ([`crate::quasi_steady`]: drag, thrust) as the force
+//!   `bus_mass · a(t) · d` through the centre of mass (no torque).
 //!
 //! The base sine and the broadband random source prescribe motion, not force: they are not in
 //! this wrench. The wheel and the array are driven by their own models only (the bus's motion
@@ -28,6 +30,7 @@ use crate::bus::cross;
 use crate::disturbance::Disturbance;
 use crate::flutter::{Flutter, ModeState};
 use crate::params::{DisturbanceParams, MAX_FLUTTER_MODES};
+use crate::quasi_steady::QuasiSteadySource;
 use crate::reaction_wheel::{LineKind, WheelSpeedProfile, MAX_LINES};
 
 /// Output names, in [`BusWrench::at`] order.
@@ -60,6 +63,8 @@ pub struct BusWrench {
     n_lines: usize,
     flutter: Flutter,
     modes: [ModeWrench; MAX_FLUTTER_MODES],
+    quasi_steady: Option<QuasiSteadySource>,
+    bus_mass: f64,
 }
 
 /// `[f, t + r × f]`.
@@ -78,6 +83,8 @@ impl BusWrench {
             n_lines: 0,
             flutter: Flutter::new(p, d.bus()),
             modes: [ModeWrench::default(); MAX_FLUTTER_MODES],
+            quasi_steady: d.quasi_steady().copied(),
+            bus_mass: p.bus_mass,
         };
         if let Some(wheel) = d.reaction_wheel().filter(|w| !w.on_payload) {
             w.profile = Some(wheel.profile);
@@ -145,6 +152,12 @@ impl BusWrench {
                 }
             }
         }
+        if let Some(q) = &self.quasi_steady {
+            let f = q.force_at(t, self.bus_mass);
+            for k in 0..3 {
+                out[k] += f[k];
+            }
+        }
         out
     }
 }
@@ -156,7 +169,7 @@ pub fn declare(t: &mut fmu_export::TableBuilder) -> [fmu_export::Real; 6] {
             fmu_export::Var::output(BUS_WRENCH_NAMES[i])
                 .unit(BUS_WRENCH_UNITS[i])
                 .describe(if i < 3 {
-                    "Force of the wheel and flutter (incl. thermal snap) sources on the bus, in the bus axes; for a free bus (SpacecraftBus extk_*)"
+                    "Force of the wheel, flutter (incl. thermal snap) and quasi-steady sources on the bus, in the bus axes; for a free bus (SpacecraftBus extk_*)"
                 } else {
                     "Torque of those sources about the bus centre of mass, in the bus axes"
                 }),
@@ -176,8 +189,13 @@ mod tests {
             rwa_speed_final_rpm: 2400.0,
             flutter_enabled: true,
             thermal_snap_enabled: true,
+            quasi_steady_enabled: true,
+            quasi_steady_ramp_duration: 1.0,
+            quasi_steady_orbit_variation: 0.3,
+            quasi_steady_orbit_period: 2.0,
             ..DisturbanceParams::default()
         };
+        p.quasi_steady_direction = [0.2, -1.0, 0.4];
         p.rwa_axis = [0.3, -0.2, 0.9];
         p.flutter[0].amplitude = 1e-3;
         p.flutter[1].sustained = true;
@@ -216,7 +234,7 @@ mod tests {
                 peak = peak.max(got[k].abs());
             }
         }
-        println!("bus wrench vs built-in bus acceleration over 3 s (wheel 2400 rpm, flutter, snap at 1 s): {:.1e} of the peak", worst / peak);
+        println!("bus wrench vs built-in bus acceleration over 3 s (wheel 2400 rpm, flutter, snap at 1 s, quasi-steady): {:.1e} of the peak", worst / peak);
         assert!(peak > 0.0 && worst <= 1e-12 * peak, "{worst} vs {peak}");
     }
 

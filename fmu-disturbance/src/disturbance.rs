@@ -20,6 +20,7 @@ use crate::flutter::{Flutter, ModeState};
 use crate::params::{
     DisturbanceParams, ParamError, MAX_FLUTTER_MODES, MAX_SNAP_EVENTS, PARAMETERS,
 };
+use crate::quasi_steady::QuasiSteadySource;
 use crate::random::{RandomSource, RandomState, NX};
 use crate::reaction_wheel::ReactionWheel;
 use crate::sine::SineSource;
@@ -268,6 +269,7 @@ pub struct Disturbance {
     sample_period: f64,
     bus: RigidBus,
     sine: Option<SineSource>,
+    quasi_steady: Option<QuasiSteadySource>,
     rwa: Option<ReactionWheel>,
     flutter: Flutter,
     snap: ThermalSnap,
@@ -300,6 +302,9 @@ impl Disturbance {
             sample_period: params.sample_period,
             bus,
             sine: params.sine_enabled.then(|| SineSource::new(params)),
+            quasi_steady: params
+                .quasi_steady_enabled
+                .then(|| QuasiSteadySource::new(params)),
             rwa: params.rwa_enabled.then(|| ReactionWheel::new(params, &bus)),
             flutter,
             snap,
@@ -353,6 +358,11 @@ impl Disturbance {
     /// The reaction wheel, if enabled.
     pub fn reaction_wheel(&self) -> Option<&ReactionWheel> {
         self.rwa.as_ref()
+    }
+
+    /// The quasi-steady acceleration source, if enabled.
+    pub fn quasi_steady(&self) -> Option<&QuasiSteadySource> {
+        self.quasi_steady.as_ref()
     }
 
     /// The random source.
@@ -481,7 +491,7 @@ impl Disturbance {
         self.outputs_at(self.time())
     }
 
-    /// The analytic sources alone (sine, reaction wheel) at `t`: a pure function of `t`.
+    /// The analytic sources alone (sine, quasi-steady, reaction wheel) at `t`: a pure function of `t`.
     pub fn analytic_outputs_at(&self, t: f64) -> Outputs {
         let mut o = Outputs::default();
         self.add_analytic(t, &mut o);
@@ -498,6 +508,14 @@ impl Disturbance {
     fn add_analytic(&self, t: f64, o: &mut Outputs) {
         if let Some(s) = &self.sine {
             s.add_at(
+                t,
+                &mut o.base_pose,
+                &mut o.base_velocity,
+                &mut o.base_acceleration,
+            );
+        }
+        if let Some(q) = &self.quasi_steady {
+            q.add_at(
                 t,
                 &mut o.base_pose,
                 &mut o.base_velocity,

@@ -11,7 +11,9 @@
 //!    payload;
 //! 3. [`flutter`]: solar-array flutter modes reacting on the bus, free or self-sustained;
 //! 4. [`thermal_snap`]: impulse / step events that excite the flutter modes;
-//! 5. [`random`]: band-limited Gaussian base acceleration with a given PSD.
+//! 5. [`random`]: band-limited Gaussian base acceleration with a given PSD;
+//! 6. [`quasi_steady`]: quasi-steady bus acceleration (drag: constant, ramped, orbital
+//!    variation) as base motion and as a force on a free bus.
 //!
 //! Force and torque sources move the base through the rigid bus of [`bus`].
 //!
@@ -38,6 +40,7 @@ pub mod disturbance;
 pub mod flutter;
 pub mod fmu;
 pub mod params;
+pub mod quasi_steady;
 pub mod random;
 pub mod reaction_wheel;
 pub mod rng;

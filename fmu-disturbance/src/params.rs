@@ -207,6 +207,23 @@ pub struct DisturbanceParams {
     pub random_psd: [f64; 6],
     /// Start the filter in its stationary distribution.
     pub random_stationary_start: bool,
+
+    /// Switch: quasi-steady bus acceleration (drag, thrust; [`crate::quasi_steady`]).
+    pub quasi_steady_enabled: bool,
+    /// Level L, m/s².
+    pub quasi_steady_level: f64,
+    /// Direction in O (normalised by the model).
+    pub quasi_steady_direction: [f64; 3],
+    /// Start time t0, s.
+    pub quasi_steady_start_time: f64,
+    /// Ramp duration D, s (0: a step).
+    pub quasi_steady_ramp_duration: f64,
+    /// Relative once-per-orbit variation ε.
+    pub quasi_steady_orbit_variation: f64,
+    /// Orbit period, s.
+    pub quasi_steady_orbit_period: f64,
+    /// Phase of the orbital variation at t0, rad.
+    pub quasi_steady_orbit_phase: f64,
 }
 
 /// Conversion between a typed field and the table's `f64` carrier.
@@ -456,6 +473,16 @@ parameter_table! {
     Real "random_psd_ry" [random_psd[4]] "(rad/s2)2/Hz", 0.0, 0.0, f64::INFINITY, "One-sided PSD of the base angular acceleration about y over the band.";
     Real "random_psd_rz" [random_psd[5]] "(rad/s2)2/Hz", 0.0, 0.0, f64::INFINITY, "One-sided PSD of the base angular acceleration about z over the band.";
     Boolean "random_stationary_start" [random_stationary_start] "", 1.0, 0.0, 1.0, "Start the random filter in its stationary distribution (no start-up transient) instead of at rest.";
+    Boolean "quasi_steady_enabled" [quasi_steady_enabled] "", 0.0, 0.0, 1.0, "Switch: quasi-steady bus acceleration (atmospheric drag with its orbital variation, thrust) as base motion and bus force.";
+    Real "quasi_steady_level" [quasi_steady_level] "m/s2", 9.80665e-6, f64::NEG_INFINITY, f64::INFINITY, "Level L of the quasi-steady acceleration (default 1 ug): a = L (min((t - t0)/D, 1) + e sin(2 pi (t - t0)/P + p)) along the direction.";
+    Real "quasi_steady_direction_x" [quasi_steady_direction[0]] "", 1.0, f64::NEG_INFINITY, f64::INFINITY, "Direction of the quasi-steady acceleration, component x in O (normalised by the model).";
+    Real "quasi_steady_direction_y" [quasi_steady_direction[1]] "", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Direction of the quasi-steady acceleration, component y in O.";
+    Real "quasi_steady_direction_z" [quasi_steady_direction[2]] "", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Direction of the quasi-steady acceleration, component z in O.";
+    Real "quasi_steady_start_time" [quasi_steady_start_time] "s", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Start time t0 of the quasi-steady acceleration (the base is at rest before).";
+    Real "quasi_steady_ramp_duration" [quasi_steady_ramp_duration] "s", 0.0, 0.0, f64::INFINITY, "Duration D of the linear ramp of the level from 0 at t0 (0: a step).";
+    Real "quasi_steady_orbit_variation" [quasi_steady_orbit_variation] "", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Relative amplitude e of the once-per-orbit variation of the drag (day/night density bulge).";
+    Real "quasi_steady_orbit_period" [quasi_steady_orbit_period] "s", 5400.0, 1.0, f64::INFINITY, "Orbit period P of the drag variation.";
+    Real "quasi_steady_orbit_phase" [quasi_steady_orbit_phase] "rad", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Phase p of the orbital variation at t0.";
 }
 
 const ZERO_HARMONIC: HarmonicParams = HarmonicParams {
@@ -516,6 +543,14 @@ impl DisturbanceParams {
         random_f_high: 0.0,
         random_psd: [0.0; 6],
         random_stationary_start: false,
+        quasi_steady_enabled: false,
+        quasi_steady_level: 0.0,
+        quasi_steady_direction: [0.0; 3],
+        quasi_steady_start_time: 0.0,
+        quasi_steady_ramp_duration: 0.0,
+        quasi_steady_orbit_variation: 0.0,
+        quasi_steady_orbit_period: 0.0,
+        quasi_steady_orbit_phase: 0.0,
     };
 
     /// Index of the parameter named `name` in [`PARAMETERS`].
@@ -626,6 +661,12 @@ impl DisturbanceParams {
                     "{} s is shorter than sample_period ({} s); use 0 for no repeat",
                     self.thermal_snap_period, t
                 ),
+            ));
+        }
+        if self.quasi_steady_enabled && !(norm3(&self.quasi_steady_direction) > 1e-12) {
+            return Err(ParamError::new(
+                "quasi_steady_direction_x/y/z",
+                "the direction of the quasi-steady acceleration must be a non-zero vector",
             ));
         }
         if self.random_enabled {
