@@ -1418,18 +1418,21 @@ impl Progress {
         }
         let bar = self.bar.get_or_insert_with(|| {
             let style = indicatif::ProgressStyle::with_template(
-                "[{bar:40}] {percent:>3}%  {elapsed_precise} elapsed, ~{eta} left",
+                "[{bar:40}] {percent:>3}%  {elapsed} elapsed, ~{eta} left",
             )
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
             .progress_chars("#>-");
-            indicatif::ProgressBar::new(total).with_style(style)
+            indicatif::ProgressBar::new(total)
+                .with_style(style)
+                .with_elapsed(self.start.elapsed())
         });
         bar.set_position(done);
     }
 
     fn finish(&mut self) {
+        // The summary line that follows says how long the run took.
         if let Some(bar) = self.bar.take() {
-            bar.finish();
+            bar.finish_and_clear();
         }
     }
 }
