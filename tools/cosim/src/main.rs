@@ -142,9 +142,14 @@ struct PackArgs {
     /// The .ssd to pack (its .ssv sources are found as `cosim run` finds them).
     #[arg(required_unless_present = "examples", conflicts_with = "examples")]
     ssd: Option<PathBuf>,
-    /// Folder holding the FMUs named by the components' sources (with SSD).
-    #[arg(long, requires = "ssd")]
-    fmu_dir: Option<PathBuf>,
+    /// Folder holding FMUs named by the components' sources (with SSD; repeat: each FMU is
+    /// taken from the first folder that has it).
+    #[arg(long = "fmu-dir", requires = "ssd")]
+    fmu_dirs: Vec<PathBuf>,
+    /// Extra folder where `.ssv` parameter sources are looked up by file name (repeat), after
+    /// the .ssd's own folder, e.g. `examples` for a system elsewhere that reuses its sets.
+    #[arg(long = "resources", value_name = "DIR", requires = "ssd")]
+    resources: Vec<PathBuf>,
     /// The .ssp to write (with SSD).
     #[arg(long, short, requires = "ssd")]
     output: Option<PathBuf>,
@@ -228,13 +233,13 @@ fn pack(a: PackArgs) -> Result<(), cosim::Error> {
     let err = |m: &str| cosim::Error::new("", "pack", m);
     match (a.ssd, a.examples) {
         (Some(ssd), _) => {
-            let fmu_dir = a
-                .fmu_dir
-                .ok_or_else(|| err("--fmu-dir is needed with an .ssd"))?;
+            if a.fmu_dirs.is_empty() {
+                return Err(err("--fmu-dir is needed with an .ssd"));
+            }
             let output = a
                 .output
                 .ok_or_else(|| err("--output is needed with an .ssd"))?;
-            cosim::pack_ssp(&ssd, &fmu_dir, &output)?;
+            cosim::pack::pack_ssp_from(&ssd, &a.fmu_dirs, &a.resources, &output)?;
             println!("wrote {}", output.display());
         }
         (None, Some(ex)) => {

@@ -24,6 +24,18 @@ const SSC_NS: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 /// from `fmu_dir` and stored under its `source` path, every `.ssv` stored under its `source`
 /// path; entries sorted by name, timestamps fixed at 1980-01-01, permissions 0644, deflate.
 pub fn pack_ssp(ssd: &Path, fmu_dir: &Path, out: &Path) -> Result<()> {
+    pack_ssp_from(ssd, &[fmu_dir.to_path_buf()], &[], out)
+}
+
+/// As [`pack_ssp`], each FMU taken from the first of `fmu_dirs` that holds it, each `.ssv`
+/// looked up as `cosim run` does: by its path from the `.ssd`'s folder, by file name there,
+/// then by file name in each of `resources`.
+pub fn pack_ssp_from(
+    ssd: &Path,
+    fmu_dirs: &[PathBuf],
+    resources: &[PathBuf],
+    out: &Path,
+) -> Result<()> {
     let shown = ssd.display().to_string();
     let text = std::fs::read_to_string(ssd)
         .map_err(|e| Error::new(&shown, "", format!("cannot read: {e}")))?;
@@ -31,23 +43,27 @@ pub fn pack_ssp(ssd: &Path, fmu_dir: &Path, out: &Path) -> Result<()> {
         Some(b) if !b.as_os_str().is_empty() => b,
         _ => Path::new("."),
     };
-    let d = SystemDescription::parse_for_packing(&shown, &text, base)?;
+    let d = SystemDescription::parse_for_packing(&shown, &text, base, resources)?;
     let clean = |s: &str| s.strip_prefix("./").unwrap_or(s).to_string();
     let mut entries: Vec<(String, Vec<u8>)> = Vec::new();
     let mut models = Vec::new();
     for c in &d.components {
         let fname = Path::new(&c.source).file_name().unwrap_or_default();
-        let p = fmu_dir.join(fname);
-        let bytes = std::fs::read(&p).map_err(|e| {
-            Error::new(
+        let Some(p) = fmu_dirs.iter().map(|d| d.join(fname)).find(|p| p.is_file()) else {
+            let looked: Vec<String> = fmu_dirs.iter().map(|d| d.display().to_string()).collect();
+            return Err(Error::new(
                 &shown,
                 format!("Component {}@source", c.name),
                 format!(
-                    "cannot read {}: {e} (build the FMUs first: cargo run --release -p fmu-bundle)",
-                    p.display()
+                    "{} not found (looked in {}; build the project's FMUs first: \
+                     cargo run --release -p fmu-bundle)",
+                    Path::new(fname).display(),
+                    looked.join(", ")
                 ),
-            )
-        })?;
+            ));
+        };
+        let bytes = std::fs::read(&p)
+            .map_err(|e| Error::new(&shown, format!("Component {}@source", c.name), format!("cannot read {}: {e}", p.display())))?;
         models.push(read_model_description(&p, &bytes)?);
         let name = clean(&c.source);
         if !entries.iter().any(|(n, _)| *n == name) {
@@ -56,7 +72,7 @@ pub fn pack_ssp(ssd: &Path, fmu_dir: &Path, out: &Path) -> Result<()> {
     }
     let packed = with_connectors(&shown, &text, &d, &models)?;
     // What is written must read back.
-    SystemDescription::parse_for_packing(&shown, &packed, base)?;
+    SystemDescription::parse_for_packing(&shown, &packed, base, resources)?;
     entries.push(("SystemStructure.ssd".into(), packed.into_bytes()));
     for (src, p) in &d.parameter_sources {
         let bytes = std::fs::read(p)

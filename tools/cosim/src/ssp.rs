@@ -338,6 +338,24 @@ impl Origin<'_> {
         }
     }
 
+    /// Where a source is looked up, for "not found" messages: the system's folder, then each
+    /// `--resources` folder.
+    fn looked_in(&self) -> String {
+        let mut s = format!(
+            "looked in {}",
+            self.shown_base
+                .map(str::to_string)
+                .unwrap_or_else(|| self.base.display().to_string())
+        );
+        for r in self.resources {
+            s.push_str(&format!(", {}", r.display()));
+        }
+        if self.resources.is_empty() {
+            s.push_str("; add a folder with --resources DIR");
+        }
+        s
+    }
+
     fn err(&self, element: impl Into<String>, problem: impl Into<String>) -> Error {
         Error::new(self.file, element, problem)
     }
@@ -412,13 +430,18 @@ impl SystemDescription {
 
     /// Parses SSD text with its parameter sets, the components' sources left unresolved (for
     /// the packer, which takes the FMUs from elsewhere).
-    pub(crate) fn parse_for_packing(file: &str, text: &str, base: &Path) -> Result<Self> {
+    pub(crate) fn parse_for_packing(
+        file: &str,
+        text: &str,
+        base: &Path,
+        resources: &[PathBuf],
+    ) -> Result<Self> {
         Self::parse_in(
             &Origin {
                 file,
                 base,
                 shown_base: None,
-                resources: &[],
+                resources,
                 resolve_components: false,
                 resolve_parameters: true,
             },
@@ -540,7 +563,7 @@ impl SystemDescription {
                 return Ok(None);
             }
             let p = resolve_source(o.base, src, o.resources)
-                .ok_or_else(|| o.err(el, format!("parameter source '{src}' not found")))?;
+                .ok_or_else(|| o.err(el, format!("parameter source '{src}' not found ({})", o.looked_in())))?;
             let shown = o.show(&p);
             let text = std::fs::read_to_string(&p)
                 .map_err(|e| Error::new(&shown, "", format!("cannot read: {e}")))?;
@@ -617,16 +640,7 @@ fn read_component(o: &Origin, e: &Element) -> Result<Option<Component>> {
         Some(resolve_source(o.base, source, o.resources).ok_or_else(|| {
             o.err(
                 format!("{el}@source"),
-                format!(
-                    "'{source}' not found (looked in {}{})",
-                    o.shown_base
-                        .map(str::to_string)
-                        .unwrap_or_else(|| o.base.display().to_string()),
-                    o.resources
-                        .iter()
-                        .map(|r| format!(", {}", r.display()))
-                        .collect::<String>()
-                ),
+                format!("'{source}' not found ({})", o.looked_in()),
             )
         })?)
     } else {
