@@ -8,8 +8,10 @@
 //! * [`ladrc`] — the MIMO LADRC: six observers, the bandwidth-parameterised law, decoupling
 //!   F_a = B⁻¹U, force limit with the applied force fed back to the observers.
 //! * [`pd`], [`passive`] — the comparison controllers on the same interface.
-//! * [`sampled`] — the shared timing ([`Sampled`], [`SampleLaw`]) and the plain-data snapshot.
+//! * [`sampled`] — the shared timing ([`Sampled`], [`SampleLaw`]): any communication step on
+//!   the integer sample grid ([`clock`]), held control between samples, the plain-data snapshot.
 //! * [`decoupling`] — B = J_p⁻¹H_p at the nominal pose and its inverse.
+//! * [`stability`] — where the discrete LADRC and PD designs are stable (the tuning warning).
 //!
 //! Variable names and timing rules are those of `interface.md` (Controllers section); the
 //! README gives the equations and the timing semantics in one place.
