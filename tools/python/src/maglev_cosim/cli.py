@@ -1,4 +1,5 @@
-"""`python -m maglev_cosim <command>`: validate, run, crosscheck, sweep, plot."""
+"""`python -m maglev_cosim <command>`: validate, run, crosscheck, sweep, plot, fit, pythonfmu,
+repair."""
 
 from __future__ import annotations
 
@@ -37,6 +38,10 @@ def add_run_options(p: argparse.ArgumentParser, step_required: bool = True):
     p.add_argument("--resources", action="append", default=[], metavar="DIR",
                    help="extra folder where sources are looked up by file name")
     p.add_argument("--log", choices=["quiet", "warnings", "all"], default="warnings")
+    p.add_argument("--preload", action="append", default=[], metavar="LIB",
+                   help="shared library to load globally before the FMUs (repeat), as cosim's "
+                        "--preload; a pythonfmu FMU needs none (this process is Python, and "
+                        "cosim finds libpython itself)")
 
 
 def run_parser() -> argparse.ArgumentParser:
@@ -115,8 +120,32 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--no-progress", action="store_true", help="no progress bar")
     sw.add_argument("--no-plots", action="store_true", help="results table only")
 
-    p = sub.add_parser("plot", help="result file (CSV or Parquet) -> PNG figures")
-    p.add_argument("csv")
+    pf = sub.add_parser("pythonfmu", help="build an FMU with pythonfmu, then repair its model "
+                        "description (InitialUnknowns, dependencies, units)")
+    pf.add_argument("script", help="the pythonfmu script (an Fmi2Slave class named like the file)")
+    pf.add_argument("-d", "--dest", default=".", help="folder for the FMU (default: here)")
+    pf.add_argument("--unit", action="append", default=[], metavar="NAME=UNIT",
+                    help="unit of a variable (repeat); interface names and descriptions ending "
+                         "in '(UNIT)' get theirs without it")
+    rp = sub.add_parser("repair", help="repair the model description of FMUs built by pythonfmu")
+    rp.add_argument("fmus", nargs="+")
+    rp.add_argument("--unit", action="append", default=[], metavar="NAME=UNIT")
+
+    ft = sub.add_parser("fit", help="steady amplitude of a signal at a frequency (least-squares "
+                        "fit of the analysis, maglev-metrics), e.g. the payload_x amplitudes of "
+                        "the README")
+    ft.add_argument("csv", nargs="+", help="result files (CSV) of cosim or maglev_cosim run")
+    ft.add_argument("--signal", required=True, help="column, e.g. plant.payload_x")
+    ft.add_argument("--omega", type=float, required=True, help="angular frequency, rad/s")
+    ft.add_argument("--from", dest="t_from", type=float, default=1.0,
+                    help="start of the fitted window, s (default 1: past the transient)")
+    ft.add_argument("--to", dest="t_to", type=float, help="end of the window, s (default: the end)")
+    ft.add_argument("--metrics", help="the maglev-metrics binary (default: "
+                    "target/release/maglev-metrics, built if missing)")
+
+    p = sub.add_parser("plot", help="result files (CSV or Parquet) -> PNG figures; several "
+                       "files: one overlay figure of the selected signals")
+    p.add_argument("csv", nargs="+", help="result file(s); LABEL=FILE names a curve")
     p.add_argument("--out", help="folder for the PNGs (default: next to the CSV)")
     p.add_argument("--signals", nargs="+", help="columns (comp.var, var or patterns) to plot")
     p.add_argument("--ssp", help="the system that produced the CSV (units from its FMUs)")
@@ -145,7 +174,24 @@ def _run_args(ns) -> List[str]:
         a += ["--component-step", k]
     for k in ns.resources:
         a += ["--resources", k]
+    for k in ns.preload:
+        a += ["--preload", k]
     return a
+
+
+def preload(libs) -> None:
+    """Loads each library with RTLD_GLOBAL, so that FMU binaries find its symbols."""
+    import ctypes
+    from .fmu import CosimError
+    for lib in libs:
+        try:
+            ctypes.CDLL(str(lib), mode=ctypes.RTLD_GLOBAL)
+        except OSError as e:
+            raise CosimError(str(lib), "preload", f"cannot load: {e}") from None
+
+
+def _units(pairs) -> dict:
+    return dict(_kv(u, "--unit") for u in pairs)
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -174,6 +220,7 @@ def main(argv: Optional[List[str]] = None) -> int:
 
         if ns.cmd == "run":
             from . import runner
+            preload(ns.preload)
             opts = options_from_args(ns)
             s = runner.run(ns.system, opts, ns.output, fmus=ns.fmu, resources=ns.resources)
             if not ns.quiet:
@@ -226,9 +273,40 @@ def main(argv: Optional[List[str]] = None) -> int:
             return 0
 
         if ns.cmd == "plot":
-            from .plot import plot_csv
-            for pth, _ in plot_csv(ns.csv, ns.out, ns.signals, ns.ssp, ns.dpi, ns.resources):
+            from .plot import plot_csv, plot_overlay
+            if len(ns.csv) == 1 and "=" not in ns.csv[0]:
+                written = plot_csv(ns.csv[0], ns.out, ns.signals, ns.ssp, ns.dpi, ns.resources)
+            else:
+                runs = [_kv(c, "plot") if "=" in c else (Path(c).stem, c) for c in ns.csv]
+                written = plot_overlay(runs, ns.out, ns.signals, ns.ssp, ns.dpi, ns.resources)
+            for pth, _ in written:
                 print(pth)
+            return 0
+
+        if ns.cmd == "pythonfmu":
+            from .pythonfmu_repair import build
+            fmu, changes = build(ns.script, ns.dest, _units(ns.unit))
+            print(f"{fmu}: built; model description repaired: {len(changes)} change(s)")
+            for c in changes:
+                print(f"  - {c}")
+            return 0
+
+        if ns.cmd == "repair":
+            from .pythonfmu_repair import repair
+            for f in ns.fmus:
+                changes = repair(f, _units(ns.unit))
+                print(f"{f}: " + (f"{len(changes)} change(s)" if changes else "nothing to repair"))
+                for c in changes:
+                    print(f"  - {c}")
+            return 0
+
+        if ns.cmd == "fit":
+            from .fit import amplitude
+            for f in ns.csv:
+                a = amplitude(f, ns.signal, ns.omega, ns.t_from, ns.t_to,
+                              Path(ns.metrics) if ns.metrics else None)
+                print(f"{f}: {ns.signal} amplitude at {ns.omega:g} rad/s = {a:.4g}"
+                      + (f" ({a!r})" if len(ns.csv) == 1 else ""))
             return 0
     except CosimError as e:
         print(f"maglev_cosim: error: {e}", file=sys.stderr)

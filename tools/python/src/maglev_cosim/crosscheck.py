@@ -87,6 +87,8 @@ def run_python(system: Path, run_args: Sequence[str], out: Path) -> None:
     from .cli import options_from_args, run_parser
     ns = run_parser().parse_args([str(system), *run_args, "--output", str(out)])
     from . import runner
+    from .cli import preload
+    preload(ns.preload)
     opts = options_from_args(ns)
     runner.run(str(system), opts, str(out), resources=ns.resources or [])
 

@@ -6,6 +6,10 @@ in rad), the payload acceleration, the base motion and the leg forces (N) — ea
 CSV holds those signals. A CSV with none of them (e.g. the Oscillator systems) gets one figure
 with a panel per unit. `signals` selects columns instead (full names `comp.var`, bare variable
 names, or fnmatch patterns such as `plant.payload_*`).
+
+Several result files (`plot_overlay`, `maglev_cosim plot A.csv B.csv` or `LABEL=FILE`): one
+figure, a panel per selected signal (default: the payload translation `payload_x/y/z`), a curve
+per file, labelled — e.g. one controller against another on the same system.
 """
 
 from __future__ import annotations
@@ -140,3 +144,50 @@ def plot_csv(csv_path, out_dir=None, signals: Optional[Sequence[str]] = None,
         fig.savefig(p, dpi=dpi)
         written.append((p, fig))
     return written
+
+
+#: Signals overlaid when none are selected: the payload translation.
+OVERLAY_DEFAULT = ["*payload_x", "*payload_y", "*payload_z"]
+
+
+def plot_overlay(runs: Sequence[Tuple[str, str]], out_dir=None,
+                 signals: Optional[Sequence[str]] = None, system=None, dpi: int = 120,
+                 resources=()) -> List[Tuple[Path, Figure]]:
+    """One PNG overlaying several result files: runs = [(label, path)]; a panel per signal
+    (matched in the first file; every file must have it), a curve per run."""
+    if not runs:
+        raise ValueError("plot: no result file")
+    results = [(label, read_results(path)) for label, path in runs]
+    units = None
+    if system is not None:
+        from .units import units_from_system
+        units = units_from_system(system, resources)
+    first = results[0][1]
+    cols = select(first, signals) if signals else [
+        c for c in first.signals if any(fnmatch.fnmatchcase(c, p) for p in OVERLAY_DEFAULT)]
+    if not cols:
+        raise ValueError(f"{first.path}: none of the signals {', '.join(OVERLAY_DEFAULT)}; "
+                         "select some with --signals")
+    for label, r in results[1:]:
+        missing = [c for c in cols if c not in r.signals]
+        if missing:
+            raise ValueError(f"{r.path} ({label}): no signal {', '.join(missing)}")
+    fig = Figure(figsize=(8, 2.6 * len(cols) + 0.6), layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(len(cols), 1, sharex=True, squeeze=False)[:, 0]
+    styles = ["-", "--", "-.", ":"]
+    for ax, c in zip(axes, cols):
+        for i, (label, r) in enumerate(results):
+            ax.plot(r.time, r[c], label=label, linewidth=1.2, linestyle=styles[i % 4])
+        ax.set_ylabel(_unit_label(_var(c), [unit_of_signal(c, units)]))
+        ax.grid(True, alpha=0.3)
+        ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useMathText=True)
+        ax.legend(loc="best", fontsize="small")
+        ax.set_title(c)
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle(" vs ".join(label for label, _ in results))
+    out = Path(out_dir) if out_dir else Path(runs[0][1]).parent
+    out.mkdir(parents=True, exist_ok=True)
+    p = out / "overlay.png"
+    fig.savefig(p, dpi=dpi)
+    return [(p, fig)]
