@@ -143,6 +143,18 @@ def build_parser() -> argparse.ArgumentParser:
     ft.add_argument("--metrics", help="the maglev-metrics binary (default: "
                     "target/release/maglev-metrics, built if missing)")
 
+    ev = sub.add_parser("evaluate", help="a controller FMU on the paper's plant beside LADRC and "
+                        "passive: time response, swept-sine transmissibility, ISS, stroke/force")
+    ev.add_argument("controller", help="the controller FMU (outputs leg_force_1..6; inputs under "
+                    "the plant's output names)")
+    ev.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                    help="a parameter of the controller (repeat)")
+    ev.add_argument("--out", default="evaluation", help="folder for README.md, PNGs and runs/")
+    ev.add_argument("--label", help="the controller's name in the tables (default: its model name)")
+    ev.add_argument("--omega", type=float, action="append", metavar="W",
+                    help="swept-sine frequency, rad/s (repeat; default 10 ... 1000)")
+    ev.add_argument("--no-iss", action="store_true", help="skip the reaction-wheel (ISS) case")
+
     p = sub.add_parser("plot", help="result files (CSV or Parquet) -> PNG figures; several "
                        "files: one overlay figure of the selected signals")
     p.add_argument("csv", nargs="+", help="result file(s); LABEL=FILE names a curve")
@@ -298,6 +310,20 @@ def main(argv: Optional[List[str]] = None) -> int:
                 print(f"{f}: " + (f"{len(changes)} change(s)" if changes else "nothing to repair"))
                 for c in changes:
                     print(f"  - {c}")
+            return 0
+
+        if ns.cmd == "evaluate":
+            from .evaluate import DEFAULT_OMEGAS, evaluate
+            readme, rows = evaluate(ns.controller, [_kv(p, "--param") for p in ns.param], ns.out,
+                                    ns.label, ns.omega or DEFAULT_OMEGAS, not ns.no_iss)
+            for u in rows[0].unconnected:
+                print(f"maglev_cosim: warning: controller input {u} is not connected: no plant "
+                      "output of that name", file=sys.stderr)
+            for r in rows:
+                print(f"{r.label}: payload_x amplitude {r.amplitude:.4g} m, peak stroke "
+                      f"{r.stroke:.3g} m, peak force {r.force:.3g} N"
+                      + (f", worst ISS ratio {r.iss_ratio:.3g}" if not ns.no_iss else ""))
+            print(readme)
             return 0
 
         if ns.cmd == "fit":
