@@ -82,7 +82,7 @@ def test_a_failing_step_stops_the_runner_with_the_rows_so_far(tmp_path, version,
     with pytest.raises(CosimError) as e:
         runner.run(None, opts, str(out), fmus=[str(fmu)])
     msg = str(e.value)
-    for word in ["Faulty", f"{version}DoStep", "t = 5.000000e-01", STATUS[status]]:
+    for word in ["Faulty", f"{version}DoStep", "t = 0.5 s", STATUS[status]]:
         assert word in msg, f"'{word}' missing from: {msg}"
     if status > 2:  # the runner quotes the FMU's last Error / Fatal message
         assert "injected fault" in msg, msg

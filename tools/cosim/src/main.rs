@@ -260,7 +260,11 @@ fn run_system(a: &RunArgs) -> Result<(), cosim::Error> {
     preload_all(&a.preload)?;
     let desc = match (&a.system, a.fmus.is_empty()) {
         (Some(s), _) => SystemDescription::load(s, &a.resources)?,
-        (None, false) => SystemDescription::quick(&a.fmus)?,
+        (None, false) => {
+            let d = SystemDescription::quick(&a.fmus)?;
+            eprint!("{}", quick_wiring(&d, &a.fmus, &a.params, a.input.as_deref())?);
+            d
+        }
         (None, true) => {
             return Err(cosim::Error::new(
                 "",
@@ -272,6 +276,70 @@ fn run_system(a: &RunArgs) -> Result<(), cosim::Error> {
     let sum = cosim::run_description(&desc, &run_options(a)?, &a.output)?;
     eprintln!("{}", summary_line(&sum, &a.output));
     Ok(())
+}
+
+/// Quick mode's wiring: one line per connection, then a warning for every input that no output
+/// feeds, with the value it keeps (its start value, or a `--param` override).
+fn quick_wiring(
+    d: &SystemDescription,
+    fmus: &[PathBuf],
+    params: &[String],
+    input: Option<&Path>,
+) -> Result<String, cosim::Error> {
+    use std::fmt::Write;
+    // Columns of an --input table feed inputs too (its header: time,comp.var,...).
+    let table: Vec<String> = input
+        .and_then(|p| std::fs::read_to_string(p).ok())
+        .and_then(|t| t.lines().next().map(str::to_string))
+        .map(|h| h.split(',').map(|c| c.trim().trim_matches('"').to_string()).collect())
+        .unwrap_or_default();
+    let mut s = String::from("cosim: quick mode wiring (inputs take the outputs of the same name):\n");
+    for c in &d.connections {
+        let _ = writeln!(
+            s,
+            "  {}.{} -> {}.{}",
+            c.start_element.as_deref().unwrap_or(""),
+            c.start_connector,
+            c.end_element.as_deref().unwrap_or(""),
+            c.end_connector
+        );
+    }
+    for (comp, path) in d.components.iter().zip(fmus) {
+        let desc = cosim::fmu::Description::read(path)?;
+        for v in desc.inputs() {
+            let fed = d.connections.iter().any(|c| {
+                c.end_element.as_deref() == Some(comp.name.as_str()) && c.end_connector == v.name
+            });
+            if fed {
+                continue;
+            }
+            let key = format!("{}.{}", comp.name, v.name);
+            if table.contains(&key) {
+                continue;
+            }
+            let set = params
+                .iter()
+                .filter_map(|p| p.split_once('='))
+                .filter(|(k, _)| k.trim() == key)
+                .map(|(_, v)| v.trim().to_string())
+                .last();
+            let keeps = match set {
+                Some(x) => format!("{x} (--param)"),
+                None => v.start.as_ref().map_or("its default (no start value)".into(), |st| {
+                    let t = match st {
+                        model_description::Start::Real(x) => model_description::format_f64(*x),
+                        model_description::Start::Integer(i) => i.to_string(),
+                        model_description::Start::Boolean(b) => b.to_string(),
+                        model_description::Start::String(t) => format!("\"{t}\""),
+                    };
+                    format!("{t} (start value)")
+                }),
+            };
+            let unit = desc.unit_of(v).map(|u| format!(" {u}")).unwrap_or_default();
+            let _ = writeln!(s, "cosim: warning: input {key} is not connected: it keeps {keeps}{unit}");
+        }
+    }
+    Ok(s)
 }
 
 fn run_options(a: &RunArgs) -> Result<Options, cosim::Error> {

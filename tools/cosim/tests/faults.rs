@@ -107,7 +107,7 @@ fn a_failing_step_stops_the_run_with_the_rows_so_far_and_a_precise_message() {
             let (ok, err, csv) = run(&dir, &fmu, 0.1, &[]);
             let case = format!("{v:?}, {}", status_name(status));
             assert!(!ok, "{case}: the run should fail: {err}");
-            for word in ["Faulty", fname(v), "t = 5e-1", status_name(status)] {
+            for word in ["Faulty", fname(v), "t = 0.5 s", status_name(status)] {
                 assert!(err.contains(word), "{case}: '{word}' missing from: {err}");
             }
             assert!(err.contains("injected fault"), "{case}: FMU's message missing: {err}");

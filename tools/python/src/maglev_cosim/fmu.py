@@ -297,7 +297,7 @@ class Slave:
                     return True
             raise FMICallException("fmi2DoStep", st)
         except FMICallException as e:
-            raise self._fail(e, f" at t = {t:e}, step {h:e}") from e
+            raise self._fail(e, f" at t = {t!r} s, step {h!r} s") from e
 
     def terminate(self):
         try:
