@@ -11,6 +11,7 @@
 //! - any other recorded variable is appended to the last read of its component after which no
 //!   input it depends on is written (variables that are not outputs are taken to depend on
 //!   every input), or, failing that, to one read of the component at the end of the plan.
+//!
 //! A `Get` reads its recorded variables only at output points (and, for components at their
 //! own step, at each of their points), and its exchanged outputs at every point.
 
@@ -151,8 +152,11 @@ pub(crate) struct Ports<'a> {
     pub outputs: &'a [Vec<(u32, ValueKind)>],
     pub inputs: &'a [Vec<(u32, ValueKind)>],
     /// Connections: (component, output index) -> (component, input index).
-    pub edges: &'a [((usize, usize), (usize, usize))],
+    pub edges: &'a [Edge],
 }
+
+/// A connection: (component, output index) -> (component, input index).
+pub(crate) type Edge = ((usize, usize), (usize, usize));
 
 /// The exchange and recording of a system, laid out.
 pub(crate) struct ExchangePlan {
@@ -396,7 +400,12 @@ impl<'a> Builder<'a> {
     fn layout(&mut self) -> Slots {
         let mut slots = Slots::default();
         let n_comp = self.ports.fmus.len();
-        slots.of_output = self.ports.outputs.iter().map(|o| vec![0; o.len()]).collect();
+        slots.of_output = self
+            .ports
+            .outputs
+            .iter()
+            .map(|o| vec![0; o.len()])
+            .collect();
         slots.gets = (0..self.drafts.len()).map(|_| None).collect();
         for (k, d) in self.drafts.iter().enumerate() {
             let Draft::Get {
@@ -422,7 +431,11 @@ impl<'a> Builder<'a> {
             for (r, more) in reads.iter_mut().zip(extra) {
                 r.vrs.extend_from_slice(more);
             }
-            let lens = [slots.values.r.len(), slots.values.i.len(), slots.values.b.len()];
+            let lens = [
+                slots.values.r.len(),
+                slots.values.i.len(),
+                slots.values.b.len(),
+            ];
             for (j, r) in reads.iter_mut().enumerate() {
                 r.first = lens[j];
             }

@@ -59,8 +59,8 @@
 //! laid onto it, the parameter settings, the instances, the CSV inputs; then initialization.
 
 use crate::error::{Error, Result};
-use crate::fmu::{Fmu, Instance, LogLevel, StepOutcome, ValueKind};
 use crate::exchange::{ExchangePlan, Ports, Recorded, SetBatch, Values};
+use crate::fmu::{Fmu, Instance, LogLevel, StepOutcome, ValueKind};
 use crate::graph::{PortGraph, Step};
 use crate::input::InputTable;
 use crate::output::{self, CsvWriter, ResultSink, RowBlock, Schema, BLOCK_ROWS};
@@ -1459,8 +1459,8 @@ pub fn run_description(
     let sys = System::new(desc, fmus)?;
     let mut sim = Simulation::new(&sys, opts)?;
     let shown = out.display().to_string();
-    let mut sink = output::open(out)
-        .map_err(|e| Error::new(&shown, "", format!("cannot create: {e}")))?;
+    let mut sink =
+        output::open(out).map_err(|e| Error::new(&shown, "", format!("cannot create: {e}")))?;
     sim.run_into(sink.as_mut()).map_err(|mut e| {
         if e.file.is_empty() && e.element == "output" {
             e.file = shown.clone();

@@ -73,10 +73,7 @@ impl<S: ResultSink> ResultSink for Gate<S> {
     }
 }
 
-fn gate<S: ResultSink>(inner: S, count_finish: bool) -> Box<dyn ResultSink> 
-where
-    S: 'static,
-{
+fn gate<S: ResultSink + 'static>(inner: S, count_finish: bool) -> Box<dyn ResultSink> {
     Box::new(Gate {
         inner,
         blocks: 0,
@@ -126,7 +123,11 @@ fn run_does_not_allocate() {
         ];
         for mut o in cases {
             o.stop_time = Some(1.0);
-            o.step = if o.error_control.is_some() { 0.01 } else { 2e-4 };
+            o.step = if o.error_control.is_some() {
+                0.01
+            } else {
+                2e-4
+            };
             o.params = vec![("i.x0".into(), "1".into()), ("g.k".into(), "-1".into())];
             for (what, mut sink) in writers() {
                 let sys = cosim::System::new(&desc, desc.load_fmus().unwrap()).unwrap();
@@ -137,7 +138,9 @@ fn run_does_not_allocate() {
                 ON.store(false, Ordering::SeqCst);
                 let sum = r.unwrap();
                 assert!(sum.steps >= 100);
-                assert!(o.error_control.is_some() || sum.rows > 3 * 1024 || o.output_interval.is_some());
+                assert!(
+                    o.error_control.is_some() || sum.rows > 3 * 1024 || o.output_interval.is_some()
+                );
                 assert_eq!(
                     COUNT.load(Ordering::SeqCst),
                     0,

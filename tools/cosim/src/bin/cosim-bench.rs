@@ -126,7 +126,9 @@ impl Bench {
                     .map_err(e)?;
             }
             Out::Few(ext) | Out::All(ext) => {
-                let path = self.dir.join(format!("cosim-bench-{}.{ext}", std::process::id()));
+                let path = self
+                    .dir
+                    .join(format!("cosim-bench-{}.{ext}", std::process::id()));
                 let r = run_to_file(&mut sim, &path);
                 let _ = std::fs::remove_file(&path);
                 r?;
@@ -188,7 +190,9 @@ fn main() -> Result<(), String> {
         Out::All("parquet"),
     ];
     if let Some(k) = a.only {
-        let v = *variants.get(k).ok_or(format!("--only {k}: there are {} variants", variants.len()))?;
+        let v = *variants
+            .get(k)
+            .ok_or(format!("--only {k}: there are {} variants", variants.len()))?;
         let c = bench.run(v)?;
         println!("{}: {:.3} µs/step", v.label(), c.wall * 1e6);
         return Ok(());

@@ -209,7 +209,11 @@ mod tests {
             bits ^= bits << 17;
             let v = f64::from_bits(bits);
             if v.is_finite() {
-                assert_eq!(text(v).parse::<f64>().unwrap().to_bits(), v.to_bits(), "{v:e}");
+                assert_eq!(
+                    text(v).parse::<f64>().unwrap().to_bits(),
+                    v.to_bits(),
+                    "{v:e}"
+                );
             }
         }
     }

@@ -119,7 +119,9 @@ fn column<T: DataType, W: Write + Send>(
         .next_column()
         .map_err(io_err)?
         .ok_or_else(|| io::Error::other("parquet: more columns than in the schema"))?;
-    c.typed::<T>().write_batch(values, None, None).map_err(io_err)?;
+    c.typed::<T>()
+        .write_batch(values, None, None)
+        .map_err(io_err)?;
     c.close().map_err(io_err)
 }
 
