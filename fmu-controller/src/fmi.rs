@@ -105,6 +105,7 @@ fn err(e: ControllerError) -> ModelError {
 
 fn input_unit(i: usize) -> &'static str {
     match (i / 6, i % 6 < 3) {
+        (3, _) => "m",
         (2, true) => "m/s",
         (2, false) => "rad/s",
         (_, true) => "m",
@@ -135,6 +136,7 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
                 let what = match (i / 6, L::INPUTS.contains(&i)) {
                     (0, true) => "Measured absolute payload pose deviation (plant output)",
                     (1, true) => "Commanded payload pose deviation",
+                    (3, true) => "Measured leg length (plant output): the stroke-centring measurement, read when centring_bandwidth > 0",
                     (_, true) => "Measured payload velocity (plant output)",
                     (0, false) => "Measured absolute payload pose deviation (plant output); declared for a uniform controller interface, not used by this controller",
                     (_, false) => "Commanded payload pose deviation; declared for a uniform controller interface, not used by this controller",

@@ -1,7 +1,7 @@
 //! Inputs and outputs shared by all controllers, under the interface names of `interface.md`.
 //!
 //! Every controller holds the same [`Inputs`] record (measured pose, reference pose, measured
-//! velocity); each declares in [`crate::SampleLaw::INPUTS`] which of them it reads, so its FMU
+//! velocity, measured leg lengths); each declares in [`crate::SampleLaw::INPUTS`] which of them it reads, so its FMU
 //! exposes exactly those. Outputs are the six leg forces.
 
 /// DOF count (x y z rx ry rz) and leg count.
@@ -31,8 +31,20 @@ pub const VELOCITY_INPUTS: [&str; DOF] = [
     "payload_wz",
 ];
 
-/// All inputs in [`Inputs::get`]/[`Inputs::set`] index order: pose, reference, velocity.
-pub const INPUT_NAMES: [&str; 3 * DOF] = [
+/// Measured leg lengths (the plant outputs of the same names), m: the stroke-centring
+/// measurement ([`crate::centring`]) of the LADRC and the PD.
+pub const LEG_LENGTH_INPUTS: [&str; DOF] = [
+    "leg_length_1",
+    "leg_length_2",
+    "leg_length_3",
+    "leg_length_4",
+    "leg_length_5",
+    "leg_length_6",
+];
+
+/// All inputs in [`Inputs::get`]/[`Inputs::set`] index order: pose, reference, velocity, leg
+/// lengths.
+pub const INPUT_NAMES: [&str; 4 * DOF] = [
     "payload_x",
     "payload_y",
     "payload_z",
@@ -51,6 +63,12 @@ pub const INPUT_NAMES: [&str; 3 * DOF] = [
     "payload_wx",
     "payload_wy",
     "payload_wz",
+    "leg_length_1",
+    "leg_length_2",
+    "leg_length_3",
+    "leg_length_4",
+    "leg_length_5",
+    "leg_length_6",
 ];
 
 /// Output names: actuator force along leg i, N, positive extends the leg.
@@ -72,6 +90,8 @@ pub struct Inputs {
     pub reference: [f64; DOF],
     /// `payload_vx` … `payload_wz`.
     pub velocity: [f64; DOF],
+    /// `leg_length_1` … `leg_length_6`.
+    pub leg_lengths: [f64; DOF],
 }
 
 impl Inputs {
@@ -88,6 +108,7 @@ impl Inputs {
             0..6 => Some(self.pose[index]),
             6..12 => Some(self.reference[index - 6]),
             12..18 => Some(self.velocity[index - 12]),
+            18..24 => Some(self.leg_lengths[index - 18]),
             _ => None,
         }
     }
@@ -99,6 +120,7 @@ impl Inputs {
             0..6 => self.pose[index] = value,
             6..12 => self.reference[index - 6] = value,
             12..18 => self.velocity[index - 12] = value,
+            18..24 => self.leg_lengths[index - 18] = value,
             _ => return false,
         }
         true

@@ -14,10 +14,16 @@
 //! actually applied, U_applied = B·F_clamped (= U when nothing saturates), so that saturation
 //! does not show up as a phantom disturbance in z3 (no windup of the estimate).
 //!
+//! With `centring_bandwidth` ω_n > 0 the reference becomes `r + F(s)·b̂` with b̂ from the leg
+//! lengths and its rate is fed forward, `u0 = k_p (r_c − z1) + k_d (ṙ_c − z2)`
+//! ([`crate::centring`]): the payload follows the base below ω_n and stays inertial above.
+//! ω_n = 0 (the default) is exactly the law above.
+//!
 //! Tunable between steps: `omega_o` (re-discretises the observer; the interval already run keeps
 //! its discretisation), `omega_c` and `b0` (the gains; b0 also scales the observer's control
 //! input). New values apply to the outputs at once and to the observer from the next sample.
 
+use crate::centring::{CentringParams, CentringSlot, CentringSlotState, CENTRING_PARAMETERS};
 use crate::decoupling::Decoupling;
 use crate::error::{positive, ControllerError};
 use crate::eso::{EsoDiscretisation, EsoState, MeasurementHold};
@@ -43,6 +49,8 @@ pub struct LadrcParams {
     /// Measurement hold of the observer discretisation (not an interface parameter; the
     /// default first-order hold is the one to use, zero-order hold is for comparison).
     pub measurement_hold: MeasurementHold,
+    /// `centring_bandwidth`, `centring_order`, `centring_damping` (fixed).
+    pub centring: CentringParams,
 }
 
 impl Default for LadrcParams {
@@ -55,6 +63,7 @@ impl Default for LadrcParams {
             xi: 1.0,
             b0: 1.0,
             measurement_hold: MeasurementHold::FirstOrder,
+            centring: CentringParams::default(),
         }
     }
 }
@@ -103,6 +112,9 @@ pub const LADRC_PARAMETERS: &[ParamSpec] = &[
         tunable: true,
         description: "control gain estimate",
     },
+    CENTRING_PARAMETERS[0],
+    CENTRING_PARAMETERS[1],
+    CENTRING_PARAMETERS[2],
 ];
 
 impl LadrcParams {
@@ -114,6 +126,7 @@ impl LadrcParams {
         positive("omega_c", self.omega_c)?;
         positive("xi", self.xi)?;
         positive("b0", self.b0)?;
+        self.centring.validate(self.sample_period)?;
         EsoDiscretisation::with_hold(
             self.omega_o,
             self.sample_period,
@@ -133,7 +146,7 @@ impl LadrcParams {
             "omega_c" => self.omega_c,
             "xi" => self.xi,
             "b0" => self.b0,
-            _ => return None,
+            _ => return self.centring.get(name),
         })
     }
 
@@ -146,7 +159,12 @@ impl LadrcParams {
             "omega_c" => &mut self.omega_c,
             "xi" => &mut self.xi,
             "b0" => &mut self.b0,
-            _ => return Err(ControllerError::UnknownParameter(name.into())),
+            _ => {
+                return match self.centring.set(name, value)? {
+                    true => Ok(()),
+                    false => Err(ControllerError::UnknownParameter(name.into())),
+                }
+            }
         };
         *slot = value;
         Ok(())
@@ -164,6 +182,8 @@ pub struct LadrcState {
     pub omega_c: f64,
     /// `b0` in effect.
     pub b0: f64,
+    /// Stroke-centring filter (zero when off).
+    pub centring: CentringSlotState,
 }
 
 /// The LADRC law (use it inside [`Sampled`]: [`LadrcController`]).
@@ -175,15 +195,26 @@ pub struct Ladrc {
     kp: f64,
     kd: f64,
     channels: [EsoState; DOF],
+    centring: CentringSlot,
 }
 
 /// The LADRC with its sample clock: the core of the `LadrcController` FMU.
 pub type LadrcController = Sampled<Ladrc>;
 
 impl Ladrc {
-    /// LADRC with decoupling matrix B (from [`Decoupling::new`] or the platform).
+    /// LADRC with decoupling matrix B (from [`Decoupling::new`] or the platform); without the
+    /// platform there is no stroke centring (`centring_bandwidth` must be 0).
     pub fn new(decoupling: Decoupling, params: LadrcParams) -> Result<Self, ControllerError> {
+        Self::build(decoupling, params, None)
+    }
+
+    fn build(
+        decoupling: Decoupling,
+        params: LadrcParams,
+        platform: Option<&stewart::PlatformParams>,
+    ) -> Result<Self, ControllerError> {
         params.validate()?;
+        let centring = CentringSlot::new(platform, params.centring, params.sample_period)?;
         let disc = EsoDiscretisation::with_hold(
             params.omega_o,
             params.sample_period,
@@ -198,6 +229,7 @@ impl Ladrc {
             kp,
             kd,
             channels: [EsoState::INITIAL; DOF],
+            centring,
         })
     }
 
@@ -207,7 +239,13 @@ impl Ladrc {
         params: LadrcParams,
     ) -> Result<Self, ControllerError> {
         params.validate()?;
-        Self::new(Decoupling::from_platform(platform)?, params)
+        Self::build(Decoupling::from_platform(platform)?, params, Some(platform))
+    }
+
+    /// The stroke centring (its filter and state).
+    #[must_use]
+    pub fn centring(&self) -> &CentringSlot {
+        &self.centring
     }
 
     /// Parameters in effect.
@@ -257,6 +295,15 @@ impl Ladrc {
     #[inline]
     fn law(&self, inputs: &Inputs) -> [f64; DOF] {
         let mut u = [0.0; DOF];
+        if let Some((r, rate)) = self.centring.reference(inputs) {
+            for (i, ui) in u.iter_mut().enumerate() {
+                let y = inputs.pose[i];
+                let d = self.channels[i].deviation(y);
+                let u0 = self.kp * ((r[i] - y) - d[0]) + self.kd * (rate[i] - d[1]);
+                *ui = (u0 - d[2]) / self.params.b0;
+            }
+            return u;
+        }
         for (i, ui) in u.iter_mut().enumerate() {
             let y = inputs.pose[i];
             let d = self.channels[i].deviation(y);
@@ -299,7 +346,8 @@ pub(crate) fn gains(omega_c: f64, xi: f64) -> (f64, f64) {
 impl SampleLaw for Ladrc {
     type State = LadrcState;
     const MODEL_NAME: &'static str = "LadrcController";
-    const INPUTS: &'static [usize] = &[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11];
+    const INPUTS: &'static [usize] =
+        &[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 18, 19, 20, 21, 22, 23];
     const PARAMETERS: &'static [ParamSpec] = LADRC_PARAMETERS;
 
     fn sample_period(&self) -> f64 {
@@ -336,6 +384,7 @@ impl SampleLaw for Ladrc {
         for (i, ch) in self.channels.iter_mut().enumerate() {
             ch.advance(&self.disc, inputs.pose[i], applied.virtual_control[i]);
         }
+        self.centring.advance(inputs);
     }
 
     fn state(&self) -> LadrcState {
@@ -344,6 +393,7 @@ impl SampleLaw for Ladrc {
             omega_o: self.params.omega_o,
             omega_c: self.params.omega_c,
             b0: self.params.b0,
+            centring: self.centring.state,
         }
     }
 
@@ -362,6 +412,7 @@ impl SampleLaw for Ladrc {
                 "non-finite observer state".into(),
             ));
         }
+        self.centring.restore(&s.centring)?;
         self.disc = disc;
         self.params.omega_o = s.omega_o;
         self.params.b0 = s.b0;
@@ -373,6 +424,7 @@ impl SampleLaw for Ladrc {
 
     fn reset(&mut self) {
         self.channels = [EsoState::INITIAL; DOF];
+        self.centring.reset();
     }
 
     fn parameter(&self, name: &str) -> Option<f64> {
@@ -387,6 +439,9 @@ impl SampleLaw for Ladrc {
             "sample_period" => Err(ControllerError::NotTunable("sample_period")),
             "force_limit" => Err(ControllerError::NotTunable("force_limit")),
             "xi" => Err(ControllerError::NotTunable("xi")),
+            "centring_bandwidth" => Err(ControllerError::NotTunable("centring_bandwidth")),
+            "centring_order" => Err(ControllerError::NotTunable("centring_order")),
+            "centring_damping" => Err(ControllerError::NotTunable("centring_damping")),
             _ => Err(ControllerError::UnknownParameter(name.into())),
         }
     }
@@ -398,6 +453,7 @@ impl SampleLaw for Ladrc {
             write_f64s(out, &c.gain);
         }
         write_f64s(out, &[s.omega_o, s.omega_c, s.b0]);
+        CentringSlot::write(&s.centring, out);
     }
 
     fn read_state(r: &mut WordReader<'_>) -> Result<LadrcState, ControllerError> {
@@ -408,11 +464,13 @@ impl SampleLaw for Ladrc {
             c.gain = r.f64s()?;
         }
         let [omega_o, omega_c, b0] = r.f64s()?;
+        let centring = CentringSlot::read(r)?;
         Ok(LadrcState {
             channels,
             omega_o,
             omega_c,
             b0,
+            centring,
         })
     }
 }

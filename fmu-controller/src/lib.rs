@@ -16,6 +16,7 @@
 //! Variable names and timing rules are those of `interface.md` (Controllers section); the
 //! README gives the equations and the timing semantics in one place.
 
+pub mod centring;
 pub mod clock;
 pub mod decoupling;
 pub mod error;
@@ -30,13 +31,14 @@ pub mod pd;
 pub mod sampled;
 pub mod stability;
 
+pub use centring::{CentringParams, CentringSlot, CENTRING_PARAMETERS};
 pub use clock::{SampleClock, StepPlan, TIME_TOLERANCE};
 pub use decoupling::Decoupling;
 pub use error::ControllerError;
 pub use eso::{Eso, EsoDiscretisation, EsoState, MeasurementHold};
 pub use io::{
     clamp_forces, Inputs, Sample, DOF, INPUT_NAMES, OUTPUT_NAMES, POSE_INPUTS, REFERENCE_INPUTS,
-    VELOCITY_INPUTS,
+    LEG_LENGTH_INPUTS, VELOCITY_INPUTS,
 };
 pub use ladrc::{Ladrc, LadrcController, LadrcParams, LadrcState, LADRC_PARAMETERS};
 pub use noise::SensorNoise;

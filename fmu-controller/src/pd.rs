@@ -16,8 +16,12 @@
 //! becomes ẍ = U + f: a double integrator with both closed-loop poles at −ω_c for ξ = 1, but
 //! without disturbance cancellation — the difference from the LADRC is exactly the observer.
 //! Same sampling, timing and force limit as every controller. Default `omega_c` = 30 rad/s.
-//! `omega_c` is tunable; the law is stateless.
+//! `omega_c` is tunable; the law is stateless except for the stroke centring: with
+//! `centring_bandwidth` ω_n > 0 the law is `U = k_p (r_c − y) + k_d (ṙ_c − v)` with the
+//! centred reference r_c = r + F(s)·b̂ from the leg lengths ([`crate::centring`]); ω_n = 0 is
+//! exactly the law above.
 
+use crate::centring::{CentringParams, CentringSlot, CentringSlotState, CENTRING_PARAMETERS};
 use crate::decoupling::Decoupling;
 use crate::error::{positive, ControllerError};
 use crate::io::{clamp_forces, Inputs, Sample, DOF};
@@ -36,6 +40,8 @@ pub struct PdParams {
     pub omega_c: f64,
     /// `xi`, damping ratio (fixed).
     pub xi: f64,
+    /// `centring_bandwidth`, `centring_order`, `centring_damping` (fixed).
+    pub centring: CentringParams,
 }
 
 impl Default for PdParams {
@@ -45,6 +51,7 @@ impl Default for PdParams {
             force_limit: 100.0,
             omega_c: 30.0,
             xi: 1.0,
+            centring: CentringParams::default(),
         }
     }
 }
@@ -79,6 +86,9 @@ pub const PD_PARAMETERS: &[ParamSpec] = &[
         tunable: false,
         description: "damping ratio of the closed loop",
     },
+    CENTRING_PARAMETERS[0],
+    CENTRING_PARAMETERS[1],
+    CENTRING_PARAMETERS[2],
 ];
 
 impl PdParams {
@@ -88,6 +98,7 @@ impl PdParams {
         positive("force_limit", self.force_limit)?;
         positive("omega_c", self.omega_c)?;
         positive("xi", self.xi)?;
+        self.centring.validate(self.sample_period)?;
         Ok(())
     }
 
@@ -99,7 +110,7 @@ impl PdParams {
             "force_limit" => self.force_limit,
             "omega_c" => self.omega_c,
             "xi" => self.xi,
-            _ => return None,
+            _ => return self.centring.get(name),
         })
     }
 
@@ -110,18 +121,25 @@ impl PdParams {
             "force_limit" => &mut self.force_limit,
             "omega_c" => &mut self.omega_c,
             "xi" => &mut self.xi,
-            _ => return Err(ControllerError::UnknownParameter(name.into())),
+            _ => {
+                return match self.centring.set(name, value)? {
+                    true => Ok(()),
+                    false => Err(ControllerError::UnknownParameter(name.into())),
+                }
+            }
         };
         *slot = value;
         Ok(())
     }
 }
 
-/// State of the PD law: only its tunable parameter.
+/// State of the PD law: its tunable parameter and the centring filter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PdState {
     /// `omega_c` in effect.
     pub omega_c: f64,
+    /// Stroke-centring filter (zero when off).
+    pub centring: CentringSlotState,
 }
 
 /// The PD law (inside [`Sampled`]: [`PdController`]).
@@ -131,22 +149,40 @@ pub struct Pd {
     decoupling: Decoupling,
     kp: f64,
     kd: f64,
+    centring: CentringSlot,
 }
 
 /// The PD law with its sample clock: the core of the `PdController` FMU.
 pub type PdController = Sampled<Pd>;
 
 impl Pd {
-    /// PD with decoupling matrix B.
+    /// PD with decoupling matrix B; without the platform there is no stroke centring
+    /// (`centring_bandwidth` must be 0).
     pub fn new(decoupling: Decoupling, params: PdParams) -> Result<Self, ControllerError> {
+        Self::build(decoupling, params, None)
+    }
+
+    fn build(
+        decoupling: Decoupling,
+        params: PdParams,
+        platform: Option<&stewart::PlatformParams>,
+    ) -> Result<Self, ControllerError> {
         params.validate()?;
+        let centring = CentringSlot::new(platform, params.centring, params.sample_period)?;
         let (kp, kd) = gains(params.omega_c, params.xi);
         Ok(Self {
             params,
             decoupling,
             kp,
             kd,
+            centring,
         })
+    }
+
+    /// The stroke centring (its filter and state).
+    #[must_use]
+    pub fn centring(&self) -> &CentringSlot {
+        &self.centring
     }
 
     /// PD for a platform: B = J_p⁻¹H_p at the nominal pose from its parameters.
@@ -155,7 +191,7 @@ impl Pd {
         params: PdParams,
     ) -> Result<Self, ControllerError> {
         params.validate()?;
-        Self::new(Decoupling::from_platform(platform)?, params)
+        Self::build(Decoupling::from_platform(platform)?, params, Some(platform))
     }
 
     /// Parameters in effect.
@@ -180,6 +216,12 @@ impl Pd {
     #[inline]
     fn law(&self, inputs: &Inputs) -> [f64; DOF] {
         let mut u = [0.0; DOF];
+        if let Some((r, rate)) = self.centring.reference(inputs) {
+            for (i, ui) in u.iter_mut().enumerate() {
+                *ui = self.kp * (r[i] - inputs.pose[i]) + self.kd * (rate[i] - inputs.velocity[i]);
+            }
+            return u;
+        }
         for (i, ui) in u.iter_mut().enumerate() {
             *ui = self.kp * (inputs.reference[i] - inputs.pose[i]) - self.kd * inputs.velocity[i];
         }
@@ -198,8 +240,9 @@ impl Pd {
 impl SampleLaw for Pd {
     type State = PdState;
     const MODEL_NAME: &'static str = "PdController";
-    const INPUTS: &'static [usize] =
-        &[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17];
+    const INPUTS: &'static [usize] = &[
+        0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,
+    ];
     const PARAMETERS: &'static [ParamSpec] = PD_PARAMETERS;
 
     fn sample_period(&self) -> f64 {
@@ -234,19 +277,26 @@ impl SampleLaw for Pd {
         self.decoupling.leg_forces(&self.law(inputs))
     }
 
-    fn advance(&mut self, _inputs: &Inputs, _applied: &Sample) {}
+    fn advance(&mut self, inputs: &Inputs, _applied: &Sample) {
+        self.centring.advance(inputs);
+    }
 
     fn state(&self) -> PdState {
         PdState {
             omega_c: self.params.omega_c,
+            centring: self.centring.state,
         }
     }
 
     fn restore(&mut self, s: &PdState) -> Result<(), ControllerError> {
+        positive("omega_c", s.omega_c)?;
+        self.centring.restore(&s.centring)?;
         self.set_omega_c(s.omega_c)
     }
 
-    fn reset(&mut self) {}
+    fn reset(&mut self) {
+        self.centring.reset();
+    }
 
     fn parameter(&self, name: &str) -> Option<f64> {
         self.params.get(name)
@@ -258,15 +308,21 @@ impl SampleLaw for Pd {
             "sample_period" => Err(ControllerError::NotTunable("sample_period")),
             "force_limit" => Err(ControllerError::NotTunable("force_limit")),
             "xi" => Err(ControllerError::NotTunable("xi")),
+            "centring_bandwidth" => Err(ControllerError::NotTunable("centring_bandwidth")),
+            "centring_order" => Err(ControllerError::NotTunable("centring_order")),
+            "centring_damping" => Err(ControllerError::NotTunable("centring_damping")),
             _ => Err(ControllerError::UnknownParameter(name.into())),
         }
     }
 
     fn write_state(s: &PdState, out: &mut Vec<u64>) {
         write_f64s(out, &[s.omega_c]);
+        CentringSlot::write(&s.centring, out);
     }
 
     fn read_state(r: &mut WordReader<'_>) -> Result<PdState, ControllerError> {
-        Ok(PdState { omega_c: r.f64()? })
+        let omega_c = r.f64()?;
+        let centring = CentringSlot::read(r)?;
+        Ok(PdState { omega_c, centring })
     }
 }

@@ -190,6 +190,7 @@ impl<S: Copy + PartialEq + Debug> Snapshot<S> {
         write_f64s(&mut w, &self.inputs.pose);
         write_f64s(&mut w, &self.inputs.reference);
         write_f64s(&mut w, &self.inputs.velocity);
+        write_f64s(&mut w, &self.inputs.leg_lengths);
         write_f64s(&mut w, &self.output.forces);
         write_f64s(&mut w, &self.output.virtual_control);
         w.push(u64::from(self.output.saturated));
@@ -235,6 +236,7 @@ impl<S: Copy + PartialEq + Debug> Snapshot<S> {
             pose: r.f64s()?,
             reference: r.f64s()?,
             velocity: r.f64s()?,
+            leg_lengths: r.f64s()?,
         };
         let forces = r.f64s()?;
         let virtual_control = r.f64s()?;

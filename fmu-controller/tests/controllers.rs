@@ -443,11 +443,12 @@ fn retuning_omega_c_and_b0_changes_the_outputs_at_once() {
 fn pd_law_and_limits() {
     let p = PlatformParams::default();
     let mut c = Sampled::new(Pd::for_platform(&p, PdParams::default()).unwrap(), 0.0).unwrap();
-    assert_eq!(Sampled::<Pd>::input_names().count(), 18);
+    assert_eq!(Sampled::<Pd>::input_names().count(), 24);
     let inp = Inputs {
         pose: [1e-3, 0.0, -1e-3, 0.0, 2e-3, 0.0],
         reference: [0.0, 5e-4, 0.0, 0.0, 0.0, 0.0],
         velocity: [0.0, 0.0, 1e-2, 0.0, 0.0, -3e-2],
+        ..Inputs::default()
     };
     c.set_inputs(&inp);
     let (kp, kd) = c.law().gains();
@@ -497,6 +498,7 @@ fn passive_is_zero_or_skyhook() {
         pose: [1e-3; DOF],
         reference: [2e-3; DOF],
         velocity: [1e-2, -2e-2, 3e-3, 0.1, 0.0, -0.05],
+        ..Inputs::default()
     };
     zero.set_inputs(&inp);
     assert_eq!(zero.leg_forces(), [0.0; DOF]);
@@ -574,8 +576,8 @@ fn law_metadata_is_consistent() {
         .collect();
     assert_eq!(tunable, ["omega_o", "omega_c", "b0"]);
     assert_eq!(Ladrc::MODEL_NAME, "LadrcController");
-    assert_eq!(
-        Sampled::<Ladrc>::input_names().collect::<Vec<_>>()[..],
-        fmu_controller::INPUT_NAMES[..12]
-    );
+    // Pose, reference, and the leg lengths of the stroke centring.
+    let names: Vec<_> = Sampled::<Ladrc>::input_names().collect();
+    assert_eq!(names[..12], fmu_controller::INPUT_NAMES[..12]);
+    assert_eq!(names[12..], fmu_controller::LEG_LENGTH_INPUTS[..]);
 }

@@ -174,7 +174,7 @@ fn snapshots_between_samples_restore_bit_exactly() {
     assert_eq!(drive(&mut s, 101, 200), first);
     // a corrupt sample-instant flag is refused
     let mut bad = bytes.clone();
-    let flag_word = 4 + 3 * DOF + 2 * DOF + 2; // after index, inputs, output, mask, fresh
+    let flag_word = 4 + 4 * DOF + 2 * DOF + 2; // after index, inputs, output, mask, fresh
     bad[8 * flag_word] = 7;
     assert!(ladrc().deserialize_state(&bad).is_err());
 }
