@@ -1,0 +1,262 @@
+"""Bring your own controller (docs/controllers.md), step by step as a user follows it: both
+templates build (the Rust crate through the bundler, the Python script through pythonfmu and
+the model-description repair), validate clean with fmpy, swap into the paper's system without
+any change to the plant, run bit-identically on the Rust master and the fmpy runner, and are
+evaluated beside LADRC and the passive platform."""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+from fmpy.validation import validate_fmu
+
+from conftest import ROOT, cosim_exe, require_fmu  # noqa: F401
+from maglev_cosim import paths
+from maglev_cosim.fit import amplitude
+from maglev_cosim.pythonfmu_repair import build, is_pythonfmu, repair
+
+RUST = ROOT / "examples" / "controllers" / "rust-template"
+PY = ROOT / "examples" / "controllers" / "python-template"
+PAPER = ROOT / "examples" / "paper_ladrc.ssd"
+OMEGA = 60.6
+
+
+def _run(cmd, **kw):
+    r = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, cwd=ROOT, **kw)
+    assert r.returncode == 0, f"{' '.join(map(str, cmd))}:\n{r.stdout}\n{r.stderr}"
+    return r
+
+
+@pytest.fixture(scope="module")
+def rust_fmus():
+    """The Rust template bundled for FMI 2.0 and 3.0, as the guide does."""
+    _run(["cargo", "build", "--release", "-p", "fmu-bundle"], timeout=3600)
+    _run([paths.target_dir(ROOT) / "release" / "fmu-bundle", "leg-damper"], timeout=3600)
+    return {v: require_fmu(paths.fmu_dir(v, ROOT) / "LegDamper.fmu") for v in ("fmi2", "fmi3")}
+
+
+@pytest.fixture(scope="module")
+def py_build(tmp_path_factory):
+    d = tmp_path_factory.mktemp("byoc")
+    _run([sys.executable, "-m", "maglev_cosim", "pythonfmu", PY / "LegDamperPy.py", "-d", d / "build"])
+    return d
+
+
+@pytest.fixture(scope="module")
+def py_fmu(py_build):
+    return py_build / "build" / "LegDamperPy.fmu"
+
+
+def test_pythonfmu_as_built_fails_validation_and_the_repair_makes_it_clean(tmp_path):
+    fmu, _ = build(PY / "LegDamperPy.py", tmp_path)  # built and repaired
+    raw = tmp_path / "raw"
+    _run([sys.executable, "-m", "pythonfmu", "build", "-f", PY / "LegDamperPy.py", "-d", raw])
+    raw_fmu = raw / "LegDamperPy.fmu"
+    assert is_pythonfmu(raw_fmu)
+    problems = validate_fmu(str(raw_fmu))
+    assert any("InitialUnknowns" in p for p in problems), problems
+    changes = repair(raw_fmu)
+    assert any(c.startswith("InitialUnknowns: leg_force_1") for c in changes), changes
+    assert validate_fmu(str(raw_fmu)) == []
+    assert repair(raw_fmu) == [], "a second repair changes nothing"
+    assert validate_fmu(str(fmu)) == []
+    from fmpy import read_model_description
+    md = read_model_description(str(fmu))
+    units = {v.name: v.unit for v in md.modelVariables}
+    # interface names get the interface's units, the template's parameters those of their
+    # descriptions
+    assert units["leg_force_3"] == "N" and units["leg_length_2"] == "m"
+    assert units["leg_velocity_6"] == "m/s"
+    assert units["leg_kp"] == "N/m" and units["leg_kd"] == "N.s/m"
+    inputs = {v.valueReference for v in md.modelVariables if v.causality == "input"}
+    for out in md.outputs:
+        assert {v.valueReference for v in out.dependencies} == inputs
+
+
+def test_rust_template_validates_for_both_versions(rust_fmus):
+    for v, f in rust_fmus.items():
+        assert validate_fmu(str(f)) == [], v
+
+
+def test_python_outputs_are_direct_feedthrough(py_fmu):
+    """The force read at t is the law applied to the inputs set at t: no do_step between."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    md = read_model_description(str(py_fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    d = extract(str(py_fmu))
+    s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
+                  instanceName="byoc")
+    s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    s.setReal([vr["leg_velocity_1"], vr["leg_length_2"]], [0.01, 0.162 + 1e-4])
+    f = s.getReal([vr["leg_force_1"], vr["leg_force_2"], vr["leg_force_3"]])
+    assert f == pytest.approx([-200 * 0.01, -3000 * 1e-4, 0.0], abs=1e-12)
+    s.setReal([vr["leg_velocity_1"]], [1.0])  # -200 N: clamped at the force limit
+    assert s.getReal([vr["leg_force_1"]]) == [-100.0]
+    s.terminate()
+    s.freeInstance()
+
+
+def _component(ssd_text: str, name: str) -> str:
+    i = ssd_text.index(f'<ssd:Component name="{name}"')
+    return ssd_text[i:ssd_text.index("</ssd:Component>", i)]
+
+
+def _plant_connections(ssd_text: str):
+    return sorted(re.findall(r'<ssd:Connection startElement="(?:disturbance|controller)" '
+                             r'startConnector="([^"]+)" endElement="plant"', ssd_text))
+
+
+@pytest.mark.parametrize("ssd", [RUST / "paper_leg_damper.ssd", PY / "paper_leg_damper_py.ssd"])
+def test_template_systems_leave_the_plant_untouched(ssd):
+    paper, mine = PAPER.read_text(), ssd.read_text()
+    assert _component(mine, "plant") == _component(paper, "plant")
+    # the disturbance too, but for its inline set's name: one set name per system
+    unnamed = lambda t: re.sub(r'(<ssv:ParameterSet version="1.0" name=)"[^"]*"', r"\1", t)  # noqa: E731
+    assert unnamed(_component(mine, "disturbance")) == unnamed(_component(paper, "disturbance"))
+    assert _plant_connections(mine) == _plant_connections(paper)
+    assert 'source="resources/paper_ladrc_plant.ssv"' in _component(mine, "plant")
+    assert re.search(r'DefaultExperiment startTime="0" stopTime="2"', mine)
+
+
+@pytest.fixture(scope="module")
+def packed(rust_fmus, py_fmu, cosim_exe, py_build):
+    """Each template system packed with several --fmu-dir and the .ssv search path."""
+    out = {}
+    for v in ("fmi2", "fmi3"):
+        out[("rust", v)] = py_build / f"paper_leg_damper_{v}.ssp"
+        _run([cosim_exe, "pack", RUST / "paper_leg_damper.ssd", "--fmu-dir", paths.fmu_dir(v, ROOT),
+              "--resources", ROOT / "examples", "-o", out[("rust", v)]])
+    out[("py", "fmi2")] = py_build / "paper_leg_damper_py.ssp"
+    _run([cosim_exe, "pack", PY / "paper_leg_damper_py.ssd", "--fmu-dir", paths.fmu_dir("fmi2", ROOT),
+          "--fmu-dir", py_fmu.parent, "--resources", ROOT / "examples", "-o", out[("py", "fmi2")]])
+    for p in out.values():
+        with zipfile.ZipFile(p) as z:
+            # the plant's parameter set is the paper's file, byte for byte
+            assert z.read("resources/paper_ladrc_plant.ssv") == \
+                (ROOT / "examples" / "paper_ladrc_plant.ssv").read_bytes()
+    return out
+
+
+def test_pack_names_where_it_looked_for_a_missing_ssv(cosim_exe, tmp_path):
+    r = subprocess.run([str(cosim_exe), "pack", str(RUST / "paper_leg_damper.ssd"), "--fmu-dir",
+                        str(paths.fmu_dir("fmi3", ROOT)), "-o", str(tmp_path / "x.ssp")],
+                       capture_output=True, text=True)
+    assert r.returncode == 1
+    assert ("parameter source 'resources/paper_ladrc_plant.ssv' not found "
+            f"(looked in {RUST}; add a folder with --resources DIR)") in r.stderr, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+
+
+def test_both_masters_run_the_template_systems_bit_identically(packed, tmp_path):
+    """The Rust master and the fmpy runner (Gauss-Seidel, h = T) on each packed system."""
+    for (which, v), ssp in packed.items():
+        r = _run([sys.executable, "-m", "maglev_cosim", "crosscheck", ssp, "--step", "1e-4",
+                  "--stop-time", "0.2", "--no-cross-version", "--eps", "0"], timeout=1800)
+        assert "Rust vs fmpy: agree to 0" in r.stdout and "(bit-identical)" in r.stdout, \
+            f"{which} {v}:\n{r.stdout}"
+
+
+@pytest.fixture(scope="module")
+def responses(packed, cosim_exe, py_build):
+    """2 s under the paper's base sine with each template, and LADRC / passive for reference."""
+    out = {}
+    for key in (("rust", "fmi3"), ("py", "fmi2")):
+        csv = py_build / f"{key[0]}.csv"
+        _run([cosim_exe, "run", packed[key], "--step", "1e-4", "--output", csv, "--quiet"])
+        out[key[0]] = csv
+    return out
+
+
+def test_template_amplitudes_against_ladrc_and_passive(responses):
+    """README values: LADRC 5.50e-8 m, passive 9.27e-7 m at 60.6 rad/s, base 1e-4 m."""
+    a_rust = amplitude(responses["rust"], "plant.payload_x", OMEGA)
+    a_py = amplitude(responses["py"], "plant.payload_x", OMEGA)
+    # to inertial space: better than the uncontrolled platform, short of the LADRC
+    assert 5.50e-8 < a_rust < 0.8 * 9.27e-7, a_rust
+    assert a_rust == pytest.approx(6.578e-7, rel=1e-3)
+    # in parallel with the legs: the base is coupled in, the isolation is lost
+    assert 0.5 * 1e-4 < a_py < 1e-4, a_py
+
+
+def test_fit_command_prints_the_amplitude(responses):
+    r = _run([sys.executable, "-m", "maglev_cosim", "fit", responses["rust"], "--signal",
+              "plant.payload_x", "--omega", "60.6"])
+    assert "plant.payload_x amplitude at 60.6 rad/s = 6.578e-07" in r.stdout, r.stdout
+    bad = subprocess.run([sys.executable, "-m", "maglev_cosim", "fit", str(responses["rust"]),
+                          "--signal", "plant.nope", "--omega", "60.6"], capture_output=True, text=True)
+    assert bad.returncode == 1 and "no column 'plant.nope'" in bad.stderr
+
+
+def test_plot_overlays_labelled_results(responses, tmp_path):
+    from maglev_cosim.plot import plot_overlay
+    [(p, fig)] = plot_overlay([("Rust", str(responses["rust"])), ("Python", str(responses["py"]))],
+                              tmp_path, ["plant.payload_x", "controller.leg_force_1"])
+    assert p.is_file() and p.stat().st_size > 10_000
+    ax = fig.axes[0]
+    assert [l.get_label() for l in ax.get_lines()] == ["Rust", "Python"]
+    assert ax.get_title() == "plant.payload_x"
+
+
+def test_cosim_loads_libpython_itself_and_info_reads_only_xml(py_fmu, cosim_exe, tmp_path):
+    env = {k: v for k, v in os.environ.items() if k not in ("COSIM_PRELOAD", "PYTHONPATH")}
+    r = _run([cosim_exe, "check", py_fmu], env=env)
+    assert r.stdout.startswith("OK ") and "LegDamperPy" in r.stdout
+    # info on an FMU whose binary is gone: the model description is all it reads
+    stripped = tmp_path / "nobinary.fmu"
+    with zipfile.ZipFile(py_fmu) as a, zipfile.ZipFile(stripped, "w") as b:
+        for i in a.infolist():
+            if not i.filename.startswith("binaries/"):
+                b.writestr(i, a.read(i.filename))
+    r = _run([cosim_exe, "info", stripped], env=env)
+    assert "leg_force_1" in r.stdout and "leg_length_1 leg_velocity_1" in r.stdout
+    bad = subprocess.run([str(cosim_exe), "check", str(stripped)], capture_output=True, text=True)
+    assert bad.returncode == 1
+    # one error line, on stderr only
+    assert bad.stdout == "" and len(bad.stderr.strip().splitlines()) == 1, bad.stderr
+
+
+def test_quick_mode_prints_the_wiring_and_warns_for_unconnected_inputs(cosim_exe, tmp_path):
+    fmus = [require_fmu(paths.fmu_dir("fmi3", ROOT) / f"{n}.fmu")
+            for n in ("StewartPlatform", "LadrcController")]
+    r = _run([cosim_exe, "run", *sum([["--fmu", f] for f in fmus], []), "--step", "1e-4",
+              "--stop-time", "0.001", "--param", "StewartPlatform.base_x=1e-5",
+              "-o", tmp_path / "q.csv", "--quiet"])
+    err = r.stderr
+    assert "  StewartPlatform.payload_x -> LadrcController.payload_x" in err
+    assert "  LadrcController.leg_force_6 -> StewartPlatform.leg_force_6" in err
+    assert "warning: input StewartPlatform.base_x is not connected: it keeps 1e-5 (--param) m" in err
+    assert "warning: input StewartPlatform.base_ax is not connected: it keeps 0 (start value) m/s2" in err
+    assert "warning: input LadrcController.ref_rz is not connected" in err
+    assert "payload_x is not connected" not in err
+    assert err.count("is not connected") == 24 + 6  # base 18 + ext 6 on the plant, ref 6
+
+
+def test_evaluate_runs_on_the_python_template(py_fmu, tmp_path):
+    out = tmp_path / "eval"
+    r = _run([sys.executable, "-m", "maglev_cosim", "evaluate", py_fmu, "--param", "leg_kd=200",
+              "--omega", "60.6", "--omega", "400", "--out", out], timeout=1800)
+    text = (out / "README.md").read_text()
+    rows = {m.group(1): float(m.group(2)) for m in
+            re.finditer(r"^\| (LegDamperPy|LADRC|passive) \| ([0-9.e+-]+) \| [-0-9.]+ \|",
+                        text.split("## Swept sine")[0], re.M)}
+    assert rows["LADRC"] == pytest.approx(5.50e-8, rel=2e-3)
+    assert rows["passive"] == pytest.approx(9.27e-7, rel=2e-3)
+    assert 0.5e-4 < rows["LegDamperPy"] < 1e-4
+    # the swept sine at 60.6 rad/s is the time response divided by the base amplitude
+    sweep = re.search(r"^\| 60.6 \| ([0-9.e+-]+) \| ([0-9.e+-]+) \| ([0-9.e+-]+) \|", text, re.M)
+    assert float(sweep.group(3)) == pytest.approx(rows["passive"] / 1e-4, rel=2e-3)
+    assert "plant.leg_velocity_3 -> controller.leg_velocity_3" in text
+    assert "worst ISS ratio" in text
+    for png in ("time_response.png", "transmissibility.png"):
+        assert (out / png).stat().st_size > 10_000
+    assert "LegDamperPy: payload_x amplitude" in r.stdout
