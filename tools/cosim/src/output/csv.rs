@@ -96,7 +96,10 @@ impl<W: Write> CsvWriter<W> {
 
     #[inline]
     fn real(&mut self, x: f64) {
-        if x.is_finite() {
+        // Exact zeros are common in results (unused channels, inputs off) and cheap to spot.
+        if x == 0.0 {
+            put(&mut self.buf, if x.is_sign_negative() { b"-0.0" } else { b"0.0" });
+        } else if x.is_finite() {
             put(&mut self.buf, self.float.format_finite(x).as_bytes());
         } else {
             format_f64(&mut self.buf, &mut self.float, x);
@@ -227,7 +230,7 @@ mod tests {
         s.push("a.y".into(), ColumnKind::Real);
         let mut block = RowBlock::new(&s, 2);
         block.time.extend([0.0, 0.25]);
-        block.real.extend([1.0, 2.5e-9, f64::INFINITY, -3.0]);
+        block.real.extend([0.0, 2.5e-9, f64::INFINITY, -0.0]);
         block.int.extend([-7, 42]);
         block.boolean.extend([true, false]);
         let mut w = CsvWriter::new(Vec::new());
@@ -237,7 +240,7 @@ mod tests {
         assert_eq!(block.rows(), 0);
         assert_eq!(
             String::from_utf8(w.into_inner()).unwrap(),
-            "time,a.x,a.n,a.on,a.y\n0.0,1.0,-7,1,2.5e-9\n0.25,inf,42,0,-3.0\n"
+            "time,a.x,a.n,a.on,a.y\n0.0,0.0,-7,1,2.5e-9\n0.25,inf,42,0,-0.0\n"
         );
     }
 }
