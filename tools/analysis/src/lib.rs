@@ -25,12 +25,15 @@
 //!   stroke and force, worst ISS band ratio) with the functions above; `maglev-metrics`.
 //! * [`bus_study`] — the platform on a free spacecraft bus (`SpacecraftBus` FMU): momentum of
 //!   bus + payload through the co-simulation, one-way vs two-way payload spectra.
+//! * [`centring`] — stroke centring under quasi-steady acceleration: exact transmissibility
+//!   with the leg-length loop, the trade-off over structures and ω_n, 600 s time responses.
 //! * [`parallel`] — a work queue over the machine's cores (`std::thread::scope`).
 //! * [`report`] — writes `README.md`, the CSVs, and runs `plot_report.py` for the PNGs.
 
 #![allow(clippy::needless_range_loop)]
 
 pub mod bus_study;
+pub mod centring;
 pub mod config;
 pub mod exact;
 pub mod fit;

@@ -181,6 +181,9 @@ pub fn run(opts: &Options) -> Result<Summary, String> {
     timed(sm, "spacecraft bus study", || {
         crate::bus_study::section(&mut md, opts)
     })?;
+    timed(sm, "stroke centring", || {
+        crate::centring::section(&mut md, out, q)
+    })?;
     summary.total = t_all.elapsed().as_secs_f64();
     run_markdown(&mut md, opts, &summary);
     let mut f = create(out, "README.md")?;

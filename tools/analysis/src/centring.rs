@@ -1,0 +1,649 @@
+//! Stroke centring of the inertially held payload (`centring_bandwidth` of the LADRC,
+//! [`fmu_controller::centring`]): the exact sampled-data transmissibility with centring beside
+//! the paper's controller, the trade-off over the filter structures and ω_n, 600 s time
+//! responses under a 1 µg quasi-steady acceleration plus the reaction wheel, and the report's
+//! broadband and wheel scenarios with the chosen design.
+//!
+//! # Exact model
+//!
+//! The loop of [`crate::exact`] with the controller's second measurement: the leg lengths,
+//! linearised at the nominal pose, `δL = H_pᵀ (y − b)` for a *translational* base motion b
+//! (the leg directions τ_i are the translational rows of H_pᵀ both for the payload and the
+//! base). The controller `(ξ+ = A ξ + B_y y + B_L δL, F = C ξ + D_y y + D_L δL)`, ξ = 24
+//! observer words + 18 centring-filter states, is identified from `fmu_controller::Ladrc`
+//! itself (unit-vector probes of `evaluate`/`advance`, as in [`crate::exact`]). The base enters
+//! the plant over each sample (second-order hold, as the plant FMU integrates it, or exactly)
+//! and the controller at the sample instant through δL, so the steady state at the sampling
+//! instants solves `(e^{jωT} I − A_cl) Z = W + E`, E the instant term. At ω_n = 0 this is
+//! [`crate::exact::SampledDataModel`] to round-off (test).
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use fmu_controller::centring::{CentringParams, CentringSlotState, MAX_ORDER};
+use fmu_controller::{EsoState, Inputs as CInputs, Ladrc, LadrcParams, LadrcState, SampleLaw, Sampled};
+use nalgebra::{DMatrix, DVector};
+use stewart::linearize::input_index;
+use stewart::{linearize, OperatingPoint, Plant, PlatformParams};
+
+use crate::config::{Case, Control, Platform};
+use crate::exact::BaseHold;
+use crate::linalg::{self, c, C64};
+use crate::octave::{third_octave_rms, MICRO_G};
+use crate::scenarios::{self, worst_ratio, Disturbance, BAND_RANGE_HZ};
+use crate::sim::{BaseSample, ClosedLoop, InputFn, RecordFn, StepRecord};
+
+/// Controller state words: 4 per observer channel, 3 filter states per DOF.
+const NXI: usize = 24 + 6 * MAX_ORDER;
+
+/// The LADRC of the paper with `centring`.
+#[must_use]
+pub fn ladrc_params(centring: CentringParams) -> LadrcParams {
+    let mut p = Case::new(Platform::Maglev, Control::PAPER_LADRC)
+        .ladrc_params()
+        .unwrap_or_default();
+    p.centring = centring;
+    p
+}
+
+/// The discrete LADRC with centring as a state space on (y, δL).
+struct Identified {
+    a: DMatrix<f64>,
+    /// [B_y | B_L], NXI × 12.
+    b: DMatrix<f64>,
+    c: DMatrix<f64>,
+    /// [D_y | D_L], 6 × 12.
+    d: DMatrix<f64>,
+}
+
+fn identify(platform: &PlatformParams, params: LadrcParams) -> Result<Identified, String> {
+    let params = LadrcParams {
+        force_limit: f64::MAX,
+        ..params
+    };
+    let mut law = Ladrc::for_platform(platform, params).map_err(|e| e.to_string())?;
+    let gain = law.discretisation().measurement_gain();
+    let l0 = law
+        .centring()
+        .centring
+        .as_ref()
+        .map_or([0.0; 6], |c| c.l0);
+    let template = law.state();
+    let make = |v: &[f64]| -> LadrcState {
+        let mut s = template;
+        for i in 0..6 {
+            s.channels[i] = EsoState {
+                predicted: [v[4 * i], v[4 * i + 1], v[4 * i + 2]],
+                y_held: v[4 * i + 3],
+                gain,
+            };
+        }
+        let mut f = CentringSlotState {
+            started: true,
+            ..CentringSlotState::default()
+        };
+        for i in 0..6 {
+            for r in 0..MAX_ORDER {
+                f.filter[i][r] = v[24 + MAX_ORDER * i + r];
+            }
+        }
+        s.centring = f;
+        s
+    };
+    let read = |s: &LadrcState| -> [f64; NXI] {
+        let mut v = [0.0; NXI];
+        for i in 0..6 {
+            v[4 * i..4 * i + 3].copy_from_slice(&s.channels[i].predicted);
+            v[4 * i + 3] = s.channels[i].y_held;
+            v[24 + MAX_ORDER * i..24 + MAX_ORDER * (i + 1)].copy_from_slice(&s.centring.filter[i]);
+        }
+        v
+    };
+    let base_in = CInputs {
+        leg_lengths: l0,
+        ..CInputs::default()
+    };
+    let mut id = Identified {
+        a: DMatrix::zeros(NXI, NXI),
+        b: DMatrix::zeros(NXI, 12),
+        c: DMatrix::zeros(6, NXI),
+        d: DMatrix::zeros(6, 12),
+    };
+    for j in 0..NXI {
+        let mut v = [0.0; NXI];
+        v[j] = 1.0;
+        law.restore(&make(&v)).map_err(|e| e.to_string())?;
+        let s = law.evaluate(&base_in);
+        law.advance(&base_in, &s);
+        let next = read(&law.state());
+        for r in 0..6 {
+            id.c[(r, j)] = s.forces[r];
+        }
+        for r in 0..NXI {
+            id.a[(r, j)] = next[r];
+        }
+    }
+    for j in 0..12 {
+        law.restore(&make(&[0.0; NXI])).map_err(|e| e.to_string())?;
+        let mut inp = base_in;
+        if j < 6 {
+            inp.pose[j] = 1.0;
+        } else {
+            inp.leg_lengths[j - 6] += 1.0;
+        }
+        let s = law.evaluate(&inp);
+        law.advance(&inp, &s);
+        let next = read(&law.state());
+        for r in 0..6 {
+            id.d[(r, j)] = s.forces[r];
+        }
+        for r in 0..NXI {
+            id.b[(r, j)] = next[r];
+        }
+    }
+    Ok(id)
+}
+
+/// The sampled-data loop of the maglev platform with the LADRC and centring.
+pub struct CentredModel {
+    lin: stewart::LinearModel,
+    period: f64,
+    gam: [DMatrix<f64>; 3],
+    acl: DMatrix<f64>,
+    /// Instant term of the base per unit base translation along x, y, z: (x-part, ξ-part).
+    instant: [DVector<f64>; 3],
+}
+
+impl CentredModel {
+    /// Builds the loop for the LADRC parameters `params` (with their centring).
+    pub fn new(params: LadrcParams) -> Result<Self, String> {
+        let p = Platform::Maglev.params();
+        let lin = linearize(&p, &OperatingPoint::default()).map_err(|e| e.to_string())?;
+        let t = params.sample_period;
+        let (phi, gam) = linalg::polynomial_hold_discretisation(&lin.a, t);
+        let k = identify(&p, params)?;
+        let hp = stewart::nominal_h_p(&p).map_err(|e| e.to_string())?;
+        let ht = DMatrix::from_fn(6, 6, |r, c| hp[(c, r)]); // H_pᵀ: δL = H_pᵀ (y − b)
+        let bf = linalg::block(&lin.b, 0, input_index::LEG_FORCE, 12, 6);
+        let g0bf = &gam[0] * &bf;
+        let mut s = DMatrix::zeros(6, 12);
+        for i in 0..6 {
+            s[(i, i)] = 1.0;
+        }
+        let dy = linalg::block(&k.d, 0, 0, 6, 6);
+        let dl = linalg::block(&k.d, 0, 6, 6, 6);
+        let by = linalg::block(&k.b, 0, 0, NXI, 6);
+        let bl = linalg::block(&k.b, 0, 6, NXI, 6);
+        // F = C ξ + (D_y + D_L H_pᵀ) S x − D_L H_pᵀ b
+        let dxs = (&dy + &dl * &ht) * &s;
+        let bxs = (&by + &bl * &ht) * &s;
+        let n = 12 + NXI;
+        let mut m = DMatrix::zeros(n, n);
+        linalg::set_block(&mut m, 0, 0, &(&phi + &g0bf * &dxs));
+        linalg::set_block(&mut m, 0, 12, &(&g0bf * &k.c));
+        linalg::set_block(&mut m, 12, 0, &bxs);
+        linalg::set_block(&mut m, 12, 12, &k.a);
+        let instant = std::array::from_fn(|dof| {
+            let mut e = DVector::zeros(6);
+            e[dof] = 1.0;
+            let dlb = -(&ht * &e);
+            let fx = &g0bf * (&dl * &dlb);
+            let fxi = &bl * &dlb;
+            DVector::from_fn(n, |r, _| if r < 12 { fx[r] } else { fxi[r - 12] })
+        });
+        Ok(Self {
+            lin,
+            period: t,
+            gam,
+            acl: m,
+            instant,
+        })
+    }
+
+    /// Spectral radius of the closed loop (free positions are held by the loop: all < 1).
+    #[must_use]
+    pub fn spectral_radius(&self) -> f64 {
+        self.acl
+            .clone()
+            .complex_eigenvalues()
+            .iter()
+            .map(|z| z.norm())
+            .fold(0.0, f64::max)
+    }
+
+    /// Payload pose at the sampling instants per unit base translation `e^{jωt}` along `dof`
+    /// (0..3).
+    #[must_use]
+    pub fn response(&self, omega: f64, dof: usize, hold: BaseHold) -> Option<[C64; 6]> {
+        let b = &self.lin.b;
+        let bp = linalg::column(b, input_index::BASE_POSE + dof);
+        let bv = linalg::column(b, input_index::BASE_VEL + dof);
+        let ba = linalg::column(b, input_index::BASE_ACC + dof);
+        let jw = c(0.0, omega);
+        let g: DVector<C64> =
+            DVector::from_fn(12, |r, _| c(bp[r], 0.0) + jw * bv[r] + jw * jw * ba[r]);
+        let w: DVector<C64> = match hold {
+            BaseHold::Exact => {
+                let gm = DMatrix::from_column_slice(12, 1, g.as_slice());
+                linalg::column(&linalg::sinusoid_forcing(&self.lin.a, &gm, omega, self.period), 0)
+            }
+            BaseHold::SecondOrder => {
+                let c1: DVector<C64> = DVector::from_fn(12, |r, _| jw * bp[r] + jw * jw * bv[r]);
+                let c2: DVector<C64> = DVector::from_fn(12, |r, _| jw * jw * bp[r] * 0.5);
+                linalg::to_complex(&self.gam[0]) * g
+                    + linalg::to_complex(&self.gam[1]) * c1
+                    + linalg::to_complex(&self.gam[2]) * c2
+            }
+        };
+        let n = self.acl.nrows();
+        let z = c(0.0, omega * self.period).exp();
+        let m = DMatrix::from_fn(n, n, |r, k| {
+            let d = if r == k { z } else { c(0.0, 0.0) };
+            d - c(self.acl[(r, k)], 0.0)
+        });
+        let rhs = DVector::from_fn(n, |r, _| {
+            let inst = c(self.instant[dof][r], 0.0);
+            if r < 12 {
+                w[r] + inst
+            } else {
+                inst
+            }
+        });
+        let sol = m.lu().solve(&rhs)?;
+        Some(std::array::from_fn(|i| sol[i]))
+    }
+
+    /// |x → x| transmissibility at `f` Hz (second-order hold, as the FMUs run).
+    #[must_use]
+    pub fn transmissibility(&self, f: f64) -> f64 {
+        self.response(2.0 * std::f64::consts::PI * f, 0, BaseHold::SecondOrder)
+            .map_or(f64::NAN, |r| r[0].norm())
+    }
+}
+
+/// One design of the trade-off.
+#[derive(Debug, Clone, Copy)]
+pub struct Design {
+    /// The centring parameters.
+    pub params: CentringParams,
+}
+
+/// Frequencies of the curves, Hz (log grid 1e-4 … 1e3 Hz, 40 per decade).
+fn grid() -> Vec<f64> {
+    (0..=280).map(|k| 10f64.powf(-4.0 + k as f64 / 40.0)).collect()
+}
+
+/// f_1dB: the lowest grid frequency above which `curve` stays within 1 dB of `paper`.
+#[must_use]
+pub fn f_1db(fs: &[f64], curve: &[f64], paper: &[f64]) -> f64 {
+    let mut f1 = fs[0];
+    for ((f, a), b) in fs.iter().zip(curve).zip(paper) {
+        if (20.0 * (a / b).log10()).abs() > 1.0 {
+            f1 = *f;
+        }
+    }
+    // the first grid point after the last one outside 1 dB
+    fs.iter().copied().find(|f| *f > f1).unwrap_or(f1)
+}
+
+/// A row of the trade-off table.
+#[derive(Debug, Clone, Copy)]
+pub struct TradeRow {
+    /// Design.
+    pub params: CentringParams,
+    /// Steady stroke under 1 µg, m.
+    pub stroke: f64,
+    /// f_1dB, Hz.
+    pub f_1db: f64,
+    /// |T| at 0.1 Hz.
+    pub t_01: f64,
+    /// |T| at 1 Hz.
+    pub t_1: f64,
+}
+
+/// The design the report recommends: order 2, ζ = 1, ω_n = 2π·0.01 rad/s.
+pub const CHOSEN: CentringParams = CentringParams {
+    bandwidth: 2.0 * std::f64::consts::PI * 0.01,
+    order: 2,
+    damping: 1.0,
+};
+
+fn designs() -> Vec<CentringParams> {
+    let mut v = Vec::new();
+    for fnat in [0.001, 0.003, 0.01, 0.03] {
+        for (order, damping) in [(2, 1.0), (2, 0.7), (3, 1.0), (3, 0.7)] {
+            v.push(CentringParams {
+                bandwidth: 2.0 * std::f64::consts::PI * fnat,
+                order,
+                damping,
+            });
+        }
+    }
+    v
+}
+
+/// A loop of the Rust cores with the centred LADRC (implements [`ClosedLoop`], so the
+/// report's scenario runner applies).
+pub struct CentredLoop {
+    case: Case,
+    params: LadrcParams,
+}
+
+impl CentredLoop {
+    /// The maglev platform with the paper's LADRC and `centring`.
+    #[must_use]
+    pub fn new(centring: CentringParams) -> Self {
+        Self {
+            case: Case::new(Platform::Maglev, Control::PAPER_LADRC),
+            params: ladrc_params(centring),
+        }
+    }
+}
+
+impl ClosedLoop for CentredLoop {
+    fn case(&self) -> &Case {
+        &self.case
+    }
+    fn backend(&self) -> String {
+        "Rust cores (stewart::Plant + fmu_controller::Sampled<Ladrc> with centring)".into()
+    }
+    fn run(&mut self, n: u64, input: &mut InputFn<'_>, record: &mut RecordFn<'_>) -> Result<(), String> {
+        let p = Platform::Maglev.params();
+        let mut plant = Plant::new(&p).map_err(|e| e.to_string())?;
+        let l0 = plant.model().geometry().nominal_lengths;
+        let law = Ladrc::for_platform(&p, self.params).map_err(|e| e.to_string())?;
+        let mut ctl = Sampled::new(law, 0.0).map_err(|e| e.to_string())?;
+        let h = self.params.sample_period;
+        let mut pin = stewart::Inputs::default();
+        for k in 0..n {
+            let t = k as f64 * h;
+            let b = input(k, t);
+            pin.base_pose = b.pose;
+            pin.base_vel = b.vel;
+            pin.base_acc = b.acc;
+            pin.ext_wrench = b.ext;
+            let out = plant.outputs(&pin);
+            ctl.set_inputs(&CInputs {
+                pose: out.payload_pose,
+                leg_lengths: out.leg_length,
+                ..CInputs::default()
+            });
+            let s = *ctl.outputs();
+            pin.leg_force = s.forces;
+            let out = plant.outputs(&pin);
+            record(
+                k,
+                &StepRecord {
+                    t,
+                    pose: out.payload_pose,
+                    acc: out.payload_acc,
+                    force: s.forces,
+                    stroke: std::array::from_fn(|i| out.leg_length[i] - l0[i]),
+                    on_stop: out.leg_on_stop.iter().any(|b| *b),
+                    saturated: s.is_saturated(),
+                },
+            );
+            plant.step(&pin, h).map_err(|e| e.to_string())?;
+            ctl.do_step(t, h).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+}
+
+/// Result of a 600 s quasi-steady run.
+#[derive(Debug, Clone)]
+pub struct QuasiSteadyRun {
+    /// Label.
+    pub label: String,
+    /// First end-stop contact, s (`None`: none).
+    pub end_stop: Option<f64>,
+    /// Peak |leg stroke|, m.
+    pub peak_stroke: f64,
+    /// Stroke at the end, m (largest leg).
+    pub final_stroke: f64,
+    /// Worst ISS band ratio of the payload acceleration (mean removed) over the record:
+    /// (ratio, band centre Hz, axis).
+    pub worst_iss: (f64, f64, usize),
+    /// Record length, s.
+    pub record: f64,
+}
+
+/// 600 s from rest under 1 µg along x (a step at t = 0) plus the reaction wheel on the bus at
+/// 3000 rpm, with `centring` (bandwidth 0: the paper's controller).
+pub fn quasi_steady_run(centring: CentringParams, duration: f64, log2_rec: u32) -> Result<QuasiSteadyRun, String> {
+    use spacecraft_disturbance::{Disturbance as Core, DisturbanceParams};
+    let h = crate::config::SAMPLE_PERIOD;
+    let dp = DisturbanceParams {
+        sample_period: h,
+        sine_enabled: false,
+        rwa_enabled: true,
+        rwa_speed_rpm: 3000.0,
+        rwa_speed_final_rpm: 3000.0,
+        quasi_steady_enabled: true,
+        quasi_steady_level: MICRO_G,
+        ..DisturbanceParams::default()
+    };
+    let mut core = Core::new(&dp, 0.0).map_err(|e| e.to_string())?;
+    let n = (duration / h).round() as u64;
+    let n_rec = 1u64 << log2_rec;
+    let k0 = n.saturating_sub(n_rec);
+    let mut acc: [Vec<f64>; 3] = Default::default();
+    let (mut end_stop, mut peak, mut last) = (None, 0.0f64, 0.0f64);
+    let mut lp = CentredLoop::new(centring);
+    lp.run(
+        n,
+        &mut |_, t| {
+            core.advance_to(t);
+            let o = core.outputs_at(t);
+            BaseSample {
+                pose: o.base_pose,
+                vel: o.base_velocity,
+                acc: o.base_acceleration,
+                ext: o.ext_wrench,
+            }
+        },
+        &mut |k, r| {
+            let s = r.stroke.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            peak = peak.max(s);
+            last = s;
+            if r.on_stop && end_stop.is_none() {
+                end_stop = Some(r.t);
+            }
+            if k >= k0 {
+                for d in 0..3 {
+                    acc[d].push(r.acc[d]);
+                }
+            }
+        },
+    )?;
+    let bands: Vec<_> = acc
+        .iter_mut()
+        .map(|v| {
+            let m = v.iter().sum::<f64>() / v.len() as f64;
+            v.iter_mut().for_each(|x| *x -= m);
+            third_octave_rms(v, h, BAND_RANGE_HZ.0, BAND_RANGE_HZ.1)
+        })
+        .collect();
+    Ok(QuasiSteadyRun {
+        label: if centring.bandwidth == 0.0 {
+            "paper LADRC (no centring)".into()
+        } else {
+            label(&centring)
+        },
+        end_stop,
+        peak_stroke: peak,
+        final_stroke: last,
+        worst_iss: worst_ratio(&bands),
+        record: n_rec as f64 * h,
+    })
+}
+
+fn label(p: &CentringParams) -> String {
+    format!(
+        "order {}, ζ = {}, ω_n = 2π·{} rad/s",
+        p.order,
+        p.damping,
+        p.bandwidth / (2.0 * std::f64::consts::PI)
+    )
+}
+
+/// Appends the centring section to the report (`md`) and writes `centring_transmissibility.csv`
+/// into `out`.
+pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
+    let fs = grid();
+    let paper = CentredModel::new(ladrc_params(CentringParams::default()))?;
+    let t0: Vec<f64> = fs.iter().map(|f| paper.transmissibility(*f)).collect();
+    let rows: Vec<TradeRow> = crate::parallel::map(&designs(), |d| {
+        let m = CentredModel::new(ladrc_params(*d))?;
+        let curve: Vec<f64> = fs.iter().map(|f| m.transmissibility(*f)).collect();
+        Ok::<_, String>((
+            TradeRow {
+                params: *d,
+                stroke: d.steady_stroke(MICRO_G),
+                f_1db: f_1db(&fs, &curve, &t0),
+                t_01: m.transmissibility(0.1),
+                t_1: m.transmissibility(1.0),
+            },
+            curve,
+        ))
+    })
+    .into_iter()
+    .collect::<Result<Vec<_>, _>>()?
+    .into_iter()
+    .map(|(row, curve)| {
+        let _ = curve;
+        row
+    })
+    .collect();
+    // Curves of the two bandwidths of the brief (order 2 and 3, ζ = 1) beside the paper's.
+    let shown: Vec<CentringParams> = designs()
+        .into_iter()
+        .filter(|d| d.damping == 1.0 && (d.bandwidth - 2.0 * std::f64::consts::PI * 0.01).abs() < 1e-9
+            || d.damping == 1.0 && (d.bandwidth - 2.0 * std::f64::consts::PI * 0.001).abs() < 1e-9)
+        .collect();
+    let curves: Vec<Vec<f64>> = crate::parallel::map(&shown, |d| {
+        CentredModel::new(ladrc_params(*d)).map(|m| fs.iter().map(|f| m.transmissibility(*f)).collect())
+    })
+    .into_iter()
+    .collect::<Result<_, _>>()?;
+    let mut csv = String::from("f_hz,paper");
+    for d in &shown {
+        let _ = write!(csv, ",order{}_fn{}", d.order, d.bandwidth / (2.0 * std::f64::consts::PI));
+    }
+    csv.push('\n');
+    for (k, f) in fs.iter().enumerate() {
+        let _ = write!(csv, "{f:.6e},{:.6e}", t0[k]);
+        for cv in &curves {
+            let _ = write!(csv, ",{:.6e}", cv[k]);
+        }
+        csv.push('\n');
+    }
+    std::fs::write(out.join("centring_transmissibility.csv"), csv).map_err(|e| e.to_string())?;
+
+    let _ = writeln!(md, "\n## Stroke centring under quasi-steady acceleration\n");
+    let _ = writeln!(md, "The paper's LADRC holds the payload at an inertial pose, so a quasi-steady bus acceleration (drag, thrust) uses up the ±10 mm stroke in about 45 s at 1 µg. `centring_bandwidth` ω_n (LadrcController, PdController) adds a low-bandwidth loop on the **leg lengths** (`leg_length_1…6`: what the isolator measures itself, no spacecraft data bus): b̂ = y − H_p⁻ᵀ(L − L0) is the inertial pose that puts the legs at nominal length, and the reference becomes r + F(s)·b̂ with its rate fed forward (complementary filter: the payload follows the base below ω_n). Order 2: 1 − F = s²/(s² + 2ζω_n s + ω_n²), steady stroke a/ω_n², leakage ≈ 2ζω_n/ω. Order 3: 1 − F = s²(s + (2ζ+1)ω_n)/((s + ω_n)(s² + 2ζω_n s + ω_n²)), stroke (2ζ+1)a/ω_n², leakage ≈ (2ζ+1)ω_n²/ω². F is discretised exactly for a piecewise-linear input (triangle hold); ω_n = 0 is the paper's controller bit for bit.\n");
+    let _ = writeln!(md, "**Exact sampled-data x→x transmissibility** (the loop of the exact section with the leg-length measurement; the controller identified from the controller's own code, second-order base hold as in the FMUs; curves in `centring_transmissibility.csv`):\n");
+    let _ = write!(md, "| f (Hz) | paper |");
+    for d in &shown {
+        let _ = write!(md, " {} |", label(d));
+    }
+    let _ = write!(md, "\n|---|---|");
+    for _ in &shown {
+        let _ = write!(md, "---|");
+    }
+    md.push('\n');
+    for fsel in [0.001, 0.01, 0.1, 1.0, 10.0, 100.0] {
+        let k = fs.iter().position(|f| *f >= fsel * (1.0 - 1e-9)).unwrap_or(0);
+        let _ = write!(md, "| {fsel} | {:.3e} |", t0[k]);
+        for cv in &curves {
+            let _ = write!(md, " {:.3e} |", cv[k]);
+        }
+        md.push('\n');
+    }
+    let _ = writeln!(md, "\n**Trade-off** (steady stroke under 1 µg from the filter, the rest from the exact loop; f_1dB: the frequency above which the centred curve stays within 1 dB of the paper's, on a 40-per-decade grid):\n");
+    let _ = writeln!(md, "| order | ζ | ω_n/2π (Hz) | steady stroke at 1 µg (mm) | f_1dB (Hz) | T(0.1 Hz) | T(1 Hz) |\n|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "| paper (none) | | | ∞ (½at²) | | {:.3e} | {:.3e} |", paper.transmissibility(0.1), paper.transmissibility(1.0));
+    for r in &rows {
+        let _ = writeln!(md, "| {} | {} | {} | {:.3} | {:.3} | {:.3e} | {:.3e} |", r.params.order, r.params.damping, r.params.bandwidth / (2.0 * std::f64::consts::PI), r.stroke * 1e3, r.f_1db, r.t_01, r.t_1);
+    }
+    // Time responses.
+    let (dur, log2) = if quick { (120.0, 20) } else { (600.0, 22) };
+    let runs: Vec<QuasiSteadyRun> = crate::parallel::map(&[CentringParams::default(), CHOSEN], |c| quasi_steady_run(*c, dur, log2))
+        .into_iter()
+        .collect::<Result<_, _>>()?;
+    let _ = writeln!(md, "\n**{dur:.0} s time response** from rest, 1 µg step along x plus the reaction wheel at 3000 rpm on the bus (SpacecraftDisturbance core, quasi-steady + wheel; Rust cores at h = T = 1e-4 s). Chosen design: {}. ISS budget: one-third-octave bands of the payload acceleration over the last {:.0} s, mean (the quasi-steady part, below the vibratory requirement's band) removed:\n", label(&CHOSEN), runs[0].record);
+    let _ = writeln!(md, "| controller | first end-stop contact (s) | peak stroke (mm) | stroke at the end (mm) | worst ISS band ratio (band, axis) |\n|---|---|---|---|---|");
+    for r in &runs {
+        let _ = writeln!(md, "| {} | {} | {:.3} | {:.3} | {:.3} ({:.3} Hz, {}) |", r.label, r.end_stop.map_or("none".into(), |t| format!("{t:.2}")), r.peak_stroke * 1e3, r.final_stroke * 1e3, r.worst_iss.0, r.worst_iss.1, ["x", "y", "z"][r.worst_iss.2]);
+    }
+    // The report's scenarios with the chosen centring.
+    let log2s = if quick { 17 } else { 20 };
+    let case = Case::new(Platform::Maglev, Control::PAPER_LADRC);
+    let settle = scenarios::settle_time(&case)?;
+    let scen: Vec<_> = crate::parallel::map(&[Disturbance::BROADBAND, Disturbance::WHEEL], |d| {
+        let mut lp = CentredLoop::new(CHOSEN);
+        scenarios::run_on(&mut lp, d, None, log2s, settle)
+    })
+    .into_iter()
+    .collect::<Result<_, _>>()?;
+    let _ = writeln!(md, "\n**The report's scenarios with the chosen centring** (as in the budgets section: settle {settle:.1} s, record 2^{log2s} samples):\n\n| scenario | worst ISS band ratio (band, axis) | peak stroke (mm) |\n|---|---|---|");
+    for s in &scen {
+        let (q, f, d) = s.worst_iss_ratio();
+        let _ = writeln!(md, "| {} | {:.4} ({:.3} Hz, {}) | {:.4} |", s.disturbance.label(), q, f, ["x", "y", "z"][d], s.peak_stroke * 1e3);
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// ω_n = 0: the model with the leg-length path is the exact section's model.
+    #[test]
+    fn zero_bandwidth_reproduces_the_exact_model() {
+        let m = CentredModel::new(ladrc_params(CentringParams::default())).unwrap();
+        let e = crate::exact::SampledDataModel::new(Case::new(Platform::Maglev, Control::PAPER_LADRC)).unwrap();
+        for w in [0.3, 6.0, 60.6, 900.0] {
+            let a = m.response(w, 0, BaseHold::SecondOrder).unwrap();
+            let b = e.response(w, 0, BaseHold::SecondOrder).unwrap();
+            for i in 0..6 {
+                let scale = b.pose[0].norm();
+                assert!((a[i] - b.pose[i]).norm() <= 1e-9 * scale, "ω {w} dof {i}: {} vs {}", a[i], b.pose[i]);
+            }
+        }
+    }
+
+    /// With centring the loop is stable and follows the base below ω_n (|T| → 1), and far
+    /// above ω_n the leakage is the predicted 2ζω_n/ω (order 2) resp. (2ζ+1)ω_n²/ω².
+    #[test]
+    fn centred_loop_follows_below_and_leaks_as_predicted() {
+        for order in [2u32, 3] {
+            let p = CentringParams {
+                order,
+                ..CHOSEN
+            };
+            let m = CentredModel::new(ladrc_params(p)).unwrap();
+            assert!(m.spectral_radius() < 1.0);
+            let low = m.transmissibility(1e-4);
+            assert!((low - 1.0).abs() < 1e-2, "order {order}: {low}");
+            let w = 2.0 * std::f64::consts::PI * 0.3;
+            let t = m.transmissibility(0.3);
+            let want = if order == 2 { 2.0 * p.bandwidth / w } else { 3.0 * p.bandwidth * p.bandwidth / (w * w) };
+            assert!((t / want - 1.0).abs() < 0.05, "order {order}: {t} vs {want}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod section_run {
+    /// The section alone (full length: 600 s runs), printed; `--ignored` (a minute of CPU).
+    #[test]
+    #[ignore]
+    fn print_section() {
+        let out = std::env::temp_dir().join("maglev_centring_section");
+        std::fs::create_dir_all(&out).unwrap();
+        let mut md = String::new();
+        super::section(&mut md, &out, false).unwrap();
+        println!("{md}");
+    }
+}
