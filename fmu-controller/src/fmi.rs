@@ -15,7 +15,7 @@ use fmu_export::Int;
 use fmu_export::{
     Logger, Model, ModelError, ModelInfo, Real, StateReader, StateWriter, TableBuilder, Values, Var,
 };
-use stewart::fmi::PlatformParameterVars;
+use stewart::fmi::{NominalGeometryVars, PlatformParameterVars};
 use stewart::PlatformParams;
 
 /// A controller law that can be built from the platform and its named parameters.
@@ -68,6 +68,8 @@ pub struct ControllerVars {
     params: Vec<(&'static str, Real, bool)>,
     /// Sensor-noise model on the pose inputs: σ translation, σ rotation, seed.
     noise: (Real, Real, Int),
+    /// The plant's nominal geometry from the platform parameters (calculated parameters).
+    geometry: NominalGeometryVars,
 }
 
 pub struct ControllerFmu<L: ControllerLaw> {
@@ -78,6 +80,8 @@ pub struct ControllerFmu<L: ControllerLaw> {
     unstable: bool,
     /// The saturation warning was given (saves the logger's lookup on every later step).
     saturation_warned: bool,
+    /// The geometry's values, and whether they are written to the variables yet.
+    geometry: (stewart::NominalGeometry, bool),
 }
 
 impl<L: ControllerLaw> ControllerFmu<L> {
@@ -198,12 +202,14 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
                     .describe("Seed of the measurement noise (each draw is a function of seed, sample index and channel)"),
             ),
         );
+        let geometry = NominalGeometryVars::declare(t);
         ControllerVars {
             inputs,
             outputs,
             platform,
             params,
             noise,
+            geometry,
         }
     }
 
@@ -236,12 +242,15 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
         if let Some(u) = &unstable {
             log.warn_once(WARN_UNSTABLE, || u.to_string());
         }
+        let geometry = stewart::nominal_geometry(&platform)
+            .map_err(|e| ModelError::new(format!("parameter {}: {}", e.parameter, e.message)))?;
         let mut m = Self {
             vars: vars.clone(),
             ctrl,
             inputs: Inputs::default(),
             unstable: unstable.is_some(),
             saturation_warned: false,
+            geometry: (geometry, false),
         };
         m.read_inputs(v);
         Ok(m)
@@ -251,6 +260,10 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
         self.read_inputs(v);
         let f = self.ctrl.leg_forces();
         v.set_six(&self.vars.outputs, &f);
+        if !self.geometry.1 {
+            self.vars.geometry.write(v, &self.geometry.0);
+            self.geometry.1 = true;
+        }
     }
 
     fn do_step(

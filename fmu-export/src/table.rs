@@ -103,6 +103,17 @@ impl Var {
         v
     }
 
+    /// A calculated parameter: fixed, computed by the model from the parameters when it
+    /// initializes (readable by the importer, never set; FMI 2.0 and 3.0
+    /// `causality="calculatedParameter"`, an initial unknown).
+    #[must_use]
+    pub fn calculated_parameter(name: &str) -> Self {
+        let mut v = Self::new(name, Causality::CalculatedParameter);
+        v.variability = Some(Variability::Fixed);
+        v.initial = Some(Initial::Calculated);
+        v
+    }
+
     /// A local variable computed by the model (visible for plotting, never set).
     #[must_use]
     pub fn local(name: &str) -> Self {
@@ -565,6 +576,8 @@ pub fn si_base_unit(name: &str) -> Option<BaseUnit> {
         "N.m" => b(1, 2, -2, 0),
         "N/m" => b(1, 0, -2, 0),
         "N.s/m" => b(1, 0, -1, 0),
+        "1/kg" => b(-1, 0, 0, 0),
+        "1/(kg.m)" => b(-1, -1, 0, 0),
         "N/m2" | "Pa" => b(1, -1, -2, 0),
         "1" => b(0, 0, 0, 0),
         "m2/s3" => b(0, 2, -3, 0),

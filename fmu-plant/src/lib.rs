@@ -14,7 +14,7 @@ use fmu_export::{
 use stewart::plant::{Inputs, Plant, PlantState};
 use stewart::PlatformParams;
 
-use stewart::fmi::PlatformParameterVars;
+use stewart::fmi::{NominalGeometryVars, PlatformParameterVars};
 
 /// Name suffixes of the six components: pose, velocity, acceleration, wrench, leg number.
 const DOF: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
@@ -40,12 +40,16 @@ pub struct Vars {
     pub params: PlatformParameterVars,
     pub init_pose: [Real; 6],
     pub init_vel: [Real; 6],
+    /// The nominal leg geometry (calculated parameters) a controller designer needs.
+    pub geometry: NominalGeometryVars,
 }
 
 pub struct StewartPlatform {
     vars: Vars,
     plant: Plant,
     inputs: Inputs,
+    /// Values of the geometry's calculated parameters, and whether they are written yet.
+    geometry: (stewart::NominalGeometry, bool),
 }
 
 /// Declares six Real variables `{prefix}{suffix}`: `make(name)` gives the causality (and
@@ -227,7 +231,9 @@ impl Model for StewartPlatform {
             ("m/s", "rad/s"),
             "Initial payload velocity",
         );
+        let geometry = NominalGeometryVars::declare(t);
         Vars {
+            geometry,
             leg_force,
             base_pose,
             base_vel,
@@ -250,10 +256,13 @@ impl Model for StewartPlatform {
         let p: PlatformParams = vars.params.read(v)?;
         let plant = Plant::with_initial(&p, &v.six(&vars.init_pose), &v.six(&vars.init_vel), t0)
             .map_err(|e| ModelError::new(format!("parameter {}: {}", e.parameter, e.message)))?;
+        let geometry = stewart::nominal_geometry(&p)
+            .map_err(|e| ModelError::new(format!("parameter {}: {}", e.parameter, e.message)))?;
         let mut m = Self {
             vars: vars.clone(),
             plant,
             inputs: Inputs::default(),
+            geometry: (geometry, false),
         };
         m.read_inputs(v);
         Ok(m)
@@ -271,6 +280,10 @@ impl Model for StewartPlatform {
         v.set_six(&vs.base_reaction, &o.base_reaction);
         for i in 0..6 {
             v[vs.leg_on_stop[i]] = o.leg_on_stop[i];
+        }
+        if !self.geometry.1 {
+            vs.geometry.write(v, &self.geometry.0);
+            self.geometry.1 = true;
         }
     }
 

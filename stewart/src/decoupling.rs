@@ -73,3 +73,30 @@ pub fn inverse_decoupling_matrix(p: &PlatformParams) -> Result<Matrix6<f64>, Par
         )
     })
 }
+
+/// The leg geometry a controller designer needs, at the nominal pose (payload and base
+/// nominal, at rest): what the plant and controller FMUs expose as calculated parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NominalGeometry {
+    /// Leg lengths between the joint centres, m.
+    pub leg_length: [f64; 6],
+    /// Unit leg directions τ_i (base joint → top joint), components in O.
+    pub leg_direction: [[f64; 3]; 6],
+    /// H_p of eq. (7): column i = [τ_i; p_i × τ_i] (rows 4–6 in m).
+    pub h_p: Matrix6<f64>,
+    /// B = J_p⁻¹ H_p (rows 1–3 in 1/kg, rows 4–6 in 1/(kg·m)); NaN where the layout is
+    /// singular ([`decoupling_matrix`] fails: no controller can decouple it).
+    pub b: Matrix6<f64>,
+}
+
+/// [`NominalGeometry`] of a platform.
+pub fn nominal_geometry(p: &PlatformParams) -> Result<NominalGeometry, ParamError> {
+    let (model, s) = nominal(p)?;
+    let k = model.leg_kinematics(&s, &BaseMotion::at_rest());
+    Ok(NominalGeometry {
+        leg_length: k.length,
+        leg_direction: k.direction.map(|d| [d.x, d.y, d.z]),
+        h_p: k.h_p(),
+        b: decoupling_matrix(p).unwrap_or_else(|_| Matrix6::from_element(f64::NAN)),
+    })
+}

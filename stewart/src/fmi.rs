@@ -1,6 +1,7 @@
 //! The platform parameters as FMI variables: the same names, units and defaults in the plant
 //! and in every controller that computes its decoupling from them.
 
+use crate::decoupling::NominalGeometry;
 use crate::params::PARAMETER_NAMES;
 use crate::PlatformParams;
 use fmu_export::{ModelError, Real, TableBuilder, Values, Var};
@@ -69,5 +70,97 @@ impl PlatformParameterVars {
         p.validate()
             .map_err(|e| ModelError::new(format!("parameter {}: {}", e.parameter, e.message)))?;
         Ok(p)
+    }
+}
+
+/// Handles of the nominal leg geometry, calculated parameters (see [`NominalGeometry`]):
+/// `nominal_leg_length_i` (m), `nominal_leg_direction_i_x|y|z` (1), `nominal_h_p_r_c` and
+/// `nominal_b_r_c` (row r = DOF x y z rx ry rz as 1..6, column c = leg 1..6).
+#[derive(Clone)]
+pub struct NominalGeometryVars {
+    length: [Real; 6],
+    direction: [[Real; 3]; 6],
+    h_p: [[Real; 6]; 6],
+    b: [[Real; 6]; 6],
+}
+
+const DOF_NAMES: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
+
+impl NominalGeometryVars {
+    /// Declares the 90 calculated parameters.
+    pub fn declare(t: &mut TableBuilder) -> Self {
+        let mut c = |name: String, unit: &str, desc: String| {
+            t.real(Var::calculated_parameter(&name).unit(unit).describe(&desc))
+        };
+        let length = std::array::from_fn(|i| {
+            c(
+                format!("nominal_leg_length_{}", i + 1),
+                "m",
+                format!("Length of leg {} at the nominal pose", i + 1),
+            )
+        });
+        let direction = std::array::from_fn(|i| {
+            std::array::from_fn(|k| {
+                c(
+                    format!("nominal_leg_direction_{}_{}", i + 1, ["x", "y", "z"][k]),
+                    "1",
+                    format!(
+                        "Unit direction of leg {} (base joint to top joint) at the nominal pose, {} component in O",
+                        i + 1,
+                        ["x", "y", "z"][k]
+                    ),
+                )
+            })
+        });
+        let h_p = std::array::from_fn(|r| {
+            std::array::from_fn(|col| {
+                c(
+                    format!("nominal_h_p_{}_{}", r + 1, col + 1),
+                    if r < 3 { "1" } else { "m" },
+                    format!(
+                        "H_p (eq. 7) at the nominal pose: row {} ({}), column {} (leg {}): [tau_i; p_i x tau_i]",
+                        r + 1,
+                        DOF_NAMES[r],
+                        col + 1,
+                        col + 1
+                    ),
+                )
+            })
+        });
+        let b = std::array::from_fn(|r| {
+            std::array::from_fn(|col| {
+                c(
+                    format!("nominal_b_{}_{}", r + 1, col + 1),
+                    if r < 3 { "1/kg" } else { "1/(kg.m)" },
+                    format!(
+                        "Decoupling matrix B = J_p^-1 H_p at the nominal pose: row {} ({}), column {} (leg {})",
+                        r + 1,
+                        DOF_NAMES[r],
+                        col + 1,
+                        col + 1
+                    ),
+                )
+            })
+        });
+        Self {
+            length,
+            direction,
+            h_p,
+            b,
+        }
+    }
+
+    /// Writes the values (plain stores: fine on any call path).
+    pub fn write(&self, v: &mut Values, g: &NominalGeometry) {
+        for i in 0..6 {
+            v[self.length[i]] = g.leg_length[i];
+            for k in 0..3 {
+                v[self.direction[i][k]] = g.leg_direction[i][k];
+            }
+            for r in 0..6 {
+                v[self.h_p[r][i]] = g.h_p[(r, i)];
+                v[self.b[r][i]] = g.b[(r, i)];
+            }
+        }
     }
 }

@@ -37,7 +37,8 @@ pub mod plant;
 pub mod rotation;
 
 pub use decoupling::{
-    decoupling_matrix, inverse_decoupling_matrix, nominal_generalized_mass, nominal_h_p,
+    decoupling_matrix, inverse_decoupling_matrix, nominal_generalized_mass, nominal_geometry,
+    nominal_h_p, NominalGeometry,
 };
 pub use dynamics::{BaseMotion, BodyState, Drive, Evaluation, Model, Momentum};
 pub use geometry::{Geometry, LEG_COUNT};

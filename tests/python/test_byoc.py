@@ -260,3 +260,36 @@ def test_evaluate_runs_on_the_python_template(py_fmu, tmp_path):
     for png in ("time_response.png", "transmissibility.png"):
         assert (out / png).stat().st_size > 10_000
     assert "LegDamperPy: payload_x amplitude" in r.stdout
+
+
+@pytest.mark.parametrize("model", ["StewartPlatform", "LadrcController", "LegDamper"])
+def test_fmus_expose_the_nominal_geometry(model, rust_fmus):
+    """Calculated parameters readable by any FMI tool: unit leg directions, H_p = [τ; p × τ]
+    and B = J_p⁻¹ H_p at the nominal pose, the same in the plant and every controller."""
+    import numpy as np
+    from fmpy import read_model_description, simulate_fmu
+    for v in ("fmi2", "fmi3"):
+        f = require_fmu(paths.fmu_dir(v, ROOT) / f"{model}.fmu")
+        md = read_model_description(str(f))
+        calc = {x.name: x for x in md.modelVariables if x.causality == "calculatedParameter"}
+        assert len(calc) == 6 + 18 + 36 + 36, sorted(calc)[:5]
+        assert calc["nominal_h_p_4_1"].unit == "m" and calc["nominal_b_1_1"].unit == "1/kg"
+        assert validate_fmu(str(f)) == []
+        names = sorted(calc)
+        r = simulate_fmu(str(f), stop_time=1e-4, output_interval=1e-4, output=names)
+        g = {n: r[n][-1] for n in names}
+        hp = np.array([[g[f"nominal_h_p_{i}_{j}"] for j in range(1, 7)] for i in range(1, 7)])
+        b = np.array([[g[f"nominal_b_{i}_{j}"] for j in range(1, 7)] for i in range(1, 7)])
+        tau = np.array([[g[f"nominal_leg_direction_{i}_{k}"] for k in "xyz"] for i in range(1, 7)])
+        assert np.allclose(np.linalg.norm(tau, axis=1), 1, atol=1e-14)
+        assert np.array_equal(hp[:3].T, tau)
+        # rows 4-6 are p_i × τ_i: perpendicular to τ_i
+        assert np.allclose(np.sum(hp[:3] * hp[3:], axis=0), 0, atol=1e-15)
+        # the translational rows of B are H_p's over the payload mass (8.14 kg, no leg masses)
+        assert np.allclose(b[:3], hp[:3] / 8.14, rtol=1e-12, atol=1e-15)
+        assert all(g[f"nominal_leg_length_{i}"] == pytest.approx(0.162, abs=1e-12) for i in range(1, 7))
+        if model != "StewartPlatform":  # the same numbers as the plant's
+            pl = simulate_fmu(str(paths.fmu_dir(v, ROOT) / "StewartPlatform.fmu"), stop_time=1e-4,
+                              output_interval=1e-4, output=["nominal_h_p_5_2", "nominal_b_6_3"])
+            assert g["nominal_h_p_5_2"] == pl["nominal_h_p_5_2"][-1]
+            assert g["nominal_b_6_3"] == pl["nominal_b_6_3"][-1]
