@@ -21,7 +21,9 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use fmu_controller::centring::{CentringParams, CentringSlotState, MAX_ORDER};
-use fmu_controller::{EsoState, Inputs as CInputs, Ladrc, LadrcParams, LadrcState, SampleLaw, Sampled};
+use fmu_controller::{
+    EsoState, Inputs as CInputs, Ladrc, LadrcParams, LadrcState, SampleLaw, Sampled,
+};
 use nalgebra::{DMatrix, DVector};
 use stewart::linearize::input_index;
 use stewart::{linearize, OperatingPoint, Plant, PlatformParams};
@@ -63,11 +65,7 @@ fn identify(platform: &PlatformParams, params: LadrcParams) -> Result<Identified
     };
     let mut law = Ladrc::for_platform(platform, params).map_err(|e| e.to_string())?;
     let gain = law.discretisation().measurement_gain();
-    let l0 = law
-        .centring()
-        .centring
-        .as_ref()
-        .map_or([0.0; 6], |c| c.l0);
+    let l0 = law.centring().centring.as_ref().map_or([0.0; 6], |c| c.l0);
     let template = law.state();
     let make = |v: &[f64]| -> LadrcState {
         let mut s = template;
@@ -225,7 +223,10 @@ impl CentredModel {
         let w: DVector<C64> = match hold {
             BaseHold::Exact => {
                 let gm = DMatrix::from_column_slice(12, 1, g.as_slice());
-                linalg::column(&linalg::sinusoid_forcing(&self.lin.a, &gm, omega, self.period), 0)
+                linalg::column(
+                    &linalg::sinusoid_forcing(&self.lin.a, &gm, omega, self.period),
+                    0,
+                )
             }
             BaseHold::SecondOrder => {
                 let c1: DVector<C64> = DVector::from_fn(12, |r, _| jw * bp[r] + jw * jw * bv[r]);
@@ -270,7 +271,9 @@ pub struct Design {
 
 /// Frequencies of the curves, Hz (log grid 1e-4 … 1e3 Hz, 40 per decade).
 fn grid() -> Vec<f64> {
-    (0..=280).map(|k| 10f64.powf(-4.0 + k as f64 / 40.0)).collect()
+    (0..=280)
+        .map(|k| 10f64.powf(-4.0 + k as f64 / 40.0))
+        .collect()
 }
 
 /// f_1dB: the lowest grid frequency above which `curve` stays within 1 dB of `paper`.
@@ -347,7 +350,12 @@ impl ClosedLoop for CentredLoop {
     fn backend(&self) -> String {
         "Rust cores (stewart::Plant + fmu_controller::Sampled<Ladrc> with centring)".into()
     }
-    fn run(&mut self, n: u64, input: &mut InputFn<'_>, record: &mut RecordFn<'_>) -> Result<(), String> {
+    fn run(
+        &mut self,
+        n: u64,
+        input: &mut InputFn<'_>,
+        record: &mut RecordFn<'_>,
+    ) -> Result<(), String> {
         let p = Platform::Maglev.params();
         let mut plant = Plant::new(&p).map_err(|e| e.to_string())?;
         let l0 = plant.model().geometry().nominal_lengths;
@@ -410,7 +418,11 @@ pub struct QuasiSteadyRun {
 
 /// 600 s from rest under 1 µg along x (a step at t = 0) plus the reaction wheel on the bus at
 /// 3000 rpm, with `centring` (bandwidth 0: the paper's controller).
-pub fn quasi_steady_run(centring: CentringParams, duration: f64, log2_rec: u32) -> Result<QuasiSteadyRun, String> {
+pub fn quasi_steady_run(
+    centring: CentringParams,
+    duration: f64,
+    log2_rec: u32,
+) -> Result<QuasiSteadyRun, String> {
     use spacecraft_disturbance::{Disturbance as Core, DisturbanceParams};
     let h = crate::config::SAMPLE_PERIOD;
     let dp = DisturbanceParams {
@@ -518,17 +530,26 @@ pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
     // Curves of the two bandwidths of the brief (order 2 and 3, ζ = 1) beside the paper's.
     let shown: Vec<CentringParams> = designs()
         .into_iter()
-        .filter(|d| d.damping == 1.0 && (d.bandwidth - 2.0 * std::f64::consts::PI * 0.01).abs() < 1e-9
-            || d.damping == 1.0 && (d.bandwidth - 2.0 * std::f64::consts::PI * 0.001).abs() < 1e-9)
+        .filter(|d| {
+            d.damping == 1.0 && (d.bandwidth - 2.0 * std::f64::consts::PI * 0.01).abs() < 1e-9
+                || d.damping == 1.0
+                    && (d.bandwidth - 2.0 * std::f64::consts::PI * 0.001).abs() < 1e-9
+        })
         .collect();
     let curves: Vec<Vec<f64>> = crate::parallel::map(&shown, |d| {
-        CentredModel::new(ladrc_params(*d)).map(|m| fs.iter().map(|f| m.transmissibility(*f)).collect())
+        CentredModel::new(ladrc_params(*d))
+            .map(|m| fs.iter().map(|f| m.transmissibility(*f)).collect())
     })
     .into_iter()
     .collect::<Result<_, _>>()?;
     let mut csv = String::from("f_hz,paper");
     for d in &shown {
-        let _ = write!(csv, ",order{}_fn{}", d.order, d.bandwidth / (2.0 * std::f64::consts::PI));
+        let _ = write!(
+            csv,
+            ",order{}_fn{}",
+            d.order,
+            d.bandwidth / (2.0 * std::f64::consts::PI)
+        );
     }
     csv.push('\n');
     for (k, f) in fs.iter().enumerate() {
@@ -553,7 +574,10 @@ pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
     }
     md.push('\n');
     for fsel in [0.001, 0.01, 0.1, 1.0, 10.0, 100.0] {
-        let k = fs.iter().position(|f| *f >= fsel * (1.0 - 1e-9)).unwrap_or(0);
+        let k = fs
+            .iter()
+            .position(|f| *f >= fsel * (1.0 - 1e-9))
+            .unwrap_or(0);
         let _ = write!(md, "| {fsel} | {:.3e} |", t0[k]);
         for cv in &curves {
             let _ = write!(md, " {:.3e} |", cv[k]);
@@ -562,19 +586,70 @@ pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
     }
     let _ = writeln!(md, "\n**Trade-off** (steady stroke under 1 µg from the filter, the rest from the exact loop; f_1dB: the frequency above which the centred curve stays within 1 dB of the paper's, on a 40-per-decade grid):\n");
     let _ = writeln!(md, "| order | ζ | ω_n/2π (Hz) | steady stroke at 1 µg (mm) | f_1dB (Hz) | T(0.1 Hz) | T(1 Hz) |\n|---|---|---|---|---|---|---|");
-    let _ = writeln!(md, "| paper (none) | | | ∞ (½at²) | | {:.3e} | {:.3e} |", paper.transmissibility(0.1), paper.transmissibility(1.0));
+    let _ = writeln!(
+        md,
+        "| paper (none) | | | ∞ (½at²) | | {:.3e} | {:.3e} |",
+        paper.transmissibility(0.1),
+        paper.transmissibility(1.0)
+    );
     for r in &rows {
-        let _ = writeln!(md, "| {} | {} | {} | {:.3} | {:.3} | {:.3e} | {:.3e} |", r.params.order, r.params.damping, r.params.bandwidth / (2.0 * std::f64::consts::PI), r.stroke * 1e3, r.f_1db, r.t_01, r.t_1);
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {:.3} | {:.3} | {:.3e} | {:.3e} |",
+            r.params.order,
+            r.params.damping,
+            r.params.bandwidth / (2.0 * std::f64::consts::PI),
+            r.stroke * 1e3,
+            r.f_1db,
+            r.t_01,
+            r.t_1
+        );
     }
     // Time responses.
     let (dur, log2) = if quick { (120.0, 20) } else { (600.0, 22) };
-    let runs: Vec<QuasiSteadyRun> = crate::parallel::map(&[CentringParams::default(), CHOSEN], |c| quasi_steady_run(*c, dur, log2))
+    let runs: Vec<QuasiSteadyRun> =
+        crate::parallel::map(&[CentringParams::default(), CHOSEN], |c| {
+            quasi_steady_run(*c, dur, log2)
+        })
         .into_iter()
         .collect::<Result<_, _>>()?;
     let _ = writeln!(md, "\n**{dur:.0} s time response** from rest, 1 µg step along x plus the reaction wheel at 3000 rpm on the bus (SpacecraftDisturbance core, quasi-steady + wheel; Rust cores at h = T = 1e-4 s). Chosen design: {}. ISS budget: one-third-octave bands of the payload acceleration over the last {:.0} s, mean (the quasi-steady part, below the vibratory requirement's band) removed:\n", label(&CHOSEN), runs[0].record);
     let _ = writeln!(md, "| controller | first end-stop contact (s) | peak stroke (mm) | stroke at the end (mm) | worst ISS band ratio (band, axis) |\n|---|---|---|---|---|");
     for r in &runs {
-        let _ = writeln!(md, "| {} | {} | {:.3} | {:.3} | {:.3} ({:.3} Hz, {}) |", r.label, r.end_stop.map_or("none".into(), |t| format!("{t:.2}")), r.peak_stroke * 1e3, r.final_stroke * 1e3, r.worst_iss.0, r.worst_iss.1, ["x", "y", "z"][r.worst_iss.2]);
+        let _ = writeln!(
+            md,
+            "| {} | {} | {:.3} | {:.3} | {:.3e} ({:.3} Hz, {}) |",
+            r.label,
+            r.end_stop.map_or("none".into(), |t| format!("{t:.2}")),
+            r.peak_stroke * 1e3,
+            r.final_stroke * 1e3,
+            r.worst_iss.0,
+            r.worst_iss.1,
+            ["x", "y", "z"][r.worst_iss.2]
+        );
+    }
+    // The exact centred curve checked on the FMUs.
+    let dir = crate::fmu_loop::default_fmu_dir(2);
+    match crate::centring_fmu::swept_sine(&dir, CHOSEN, &[60.0, 120.0, 300.0]) {
+        Ok(pts) => {
+            let _ = writeln!(md, "\n**On the FMUs** (`{}`: StewartPlatform + LadrcController with the centring parameters and `leg_length_*` wired, Gauss–Seidel at h = T; base sine 1e-4 m along x, fit over [1, 2) s), above f_1dB of the chosen design:\n\n| f (Hz) | FMUs | exact | deviation (dB) |\n|---|---|---|---|", dir.display());
+            for p in &pts {
+                let _ = writeln!(
+                    md,
+                    "| {} | {:.4e} | {:.4e} | {:+.4} |",
+                    p.f,
+                    p.measured,
+                    p.exact,
+                    20.0 * (p.measured / p.exact).log10()
+                );
+            }
+        }
+        Err(e) => {
+            let _ = writeln!(
+                md,
+                "\n> The centred swept sine on the FMUs was not run: {e}."
+            );
+        }
     }
     // The report's scenarios with the chosen centring.
     let log2s = if quick { 17 } else { 20 };
@@ -586,10 +661,18 @@ pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
     })
     .into_iter()
     .collect::<Result<_, _>>()?;
-    let _ = writeln!(md, "\n**The report's scenarios with the chosen centring** (as in the budgets section: settle {settle:.1} s, record 2^{log2s} samples):\n\n| scenario | worst ISS band ratio (band, axis) | peak stroke (mm) |\n|---|---|---|");
+    let _ = writeln!(md, "\n**The report's scenarios with the chosen centring** (as in the budgets section: settle {settle:.1} s, record 2^{log2s} samples):\n\n| scenario | worst ISS band ratio (band, axis) | peak stroke (µm) |\n|---|---|---|");
     for s in &scen {
         let (q, f, d) = s.worst_iss_ratio();
-        let _ = writeln!(md, "| {} | {:.4} ({:.3} Hz, {}) | {:.4} |", s.disturbance.label(), q, f, ["x", "y", "z"][d], s.peak_stroke * 1e3);
+        let _ = writeln!(
+            md,
+            "| {} | {:.3e} ({:.3} Hz, {}) | {:.3} |",
+            s.disturbance.label(),
+            q,
+            f,
+            ["x", "y", "z"][d],
+            s.peak_stroke * 1e6
+        );
     }
     Ok(())
 }
@@ -602,13 +685,20 @@ mod tests {
     #[test]
     fn zero_bandwidth_reproduces_the_exact_model() {
         let m = CentredModel::new(ladrc_params(CentringParams::default())).unwrap();
-        let e = crate::exact::SampledDataModel::new(Case::new(Platform::Maglev, Control::PAPER_LADRC)).unwrap();
+        let e =
+            crate::exact::SampledDataModel::new(Case::new(Platform::Maglev, Control::PAPER_LADRC))
+                .unwrap();
         for w in [0.3, 6.0, 60.6, 900.0] {
             let a = m.response(w, 0, BaseHold::SecondOrder).unwrap();
             let b = e.response(w, 0, BaseHold::SecondOrder).unwrap();
             for i in 0..6 {
                 let scale = b.pose[0].norm();
-                assert!((a[i] - b.pose[i]).norm() <= 1e-9 * scale, "ω {w} dof {i}: {} vs {}", a[i], b.pose[i]);
+                assert!(
+                    (a[i] - b.pose[i]).norm() <= 1e-9 * scale,
+                    "ω {w} dof {i}: {} vs {}",
+                    a[i],
+                    b.pose[i]
+                );
             }
         }
     }
@@ -618,18 +708,22 @@ mod tests {
     #[test]
     fn centred_loop_follows_below_and_leaks_as_predicted() {
         for order in [2u32, 3] {
-            let p = CentringParams {
-                order,
-                ..CHOSEN
-            };
+            let p = CentringParams { order, ..CHOSEN };
             let m = CentredModel::new(ladrc_params(p)).unwrap();
             assert!(m.spectral_radius() < 1.0);
             let low = m.transmissibility(1e-4);
             assert!((low - 1.0).abs() < 1e-2, "order {order}: {low}");
             let w = 2.0 * std::f64::consts::PI * 0.3;
             let t = m.transmissibility(0.3);
-            let want = if order == 2 { 2.0 * p.bandwidth / w } else { 3.0 * p.bandwidth * p.bandwidth / (w * w) };
-            assert!((t / want - 1.0).abs() < 0.05, "order {order}: {t} vs {want}");
+            let want = if order == 2 {
+                2.0 * p.bandwidth / w
+            } else {
+                3.0 * p.bandwidth * p.bandwidth / (w * w)
+            };
+            assert!(
+                (t / want - 1.0).abs() < 0.05,
+                "order {order}: {t} vs {want}"
+            );
         }
     }
 }

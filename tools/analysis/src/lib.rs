@@ -34,6 +34,7 @@
 
 pub mod bus_study;
 pub mod centring;
+pub mod centring_fmu;
 pub mod config;
 pub mod exact;
 pub mod fit;
