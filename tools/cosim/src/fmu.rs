@@ -265,6 +265,13 @@ impl Description {
     }
 }
 
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        // The folder goes with the fields that follow; the signal handler must not race it.
+        crate::cleanup::unregister(self.dir.path());
+    }
+}
+
 impl Fmu {
     /// Unzips, parses and loads an FMU. Errors name the file, the element (a model-description
     /// location, the binary's path or a function name) and the problem.
@@ -285,9 +292,17 @@ impl Fmu {
             .prefix("cosim-fmu-")
             .tempdir()
             .map_err(|e| io_err(&file, "", "cannot create a temporary directory", e))?;
-        zip.extract(dir.path())
-            .map_err(|e| io_err(&file, "", "cannot unzip", e))?;
-        Self::from_dir(file, dir)
+        crate::cleanup::register(dir.path());
+        if let Err(e) = zip.extract(dir.path()) {
+            crate::cleanup::unregister(dir.path());
+            return Err(io_err(&file, "", "cannot unzip", e));
+        }
+        let path = dir.path().to_path_buf();
+        let fmu = Self::from_dir(file, dir);
+        if fmu.is_err() {
+            crate::cleanup::unregister(&path);
+        }
+        fmu
     }
 
     fn from_dir(file: String, dir: tempfile::TempDir) -> Result<Arc<Fmu>> {

@@ -12,6 +12,7 @@
 //! - [`output`]: results as CSV or Parquet, written in blocks of rows.
 //! - [`info`]: `cosim info` / `cosim check`.
 
+pub mod cleanup;
 pub mod connectors;
 pub mod error;
 mod exchange;

@@ -171,6 +171,7 @@ fn split_kv(s: &str, what: &str) -> Result<(String, String), cosim::Error> {
 }
 
 fn main() -> ExitCode {
+    cosim::cleanup::install();
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
