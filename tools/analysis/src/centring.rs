@@ -613,8 +613,8 @@ pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
         })
         .into_iter()
         .collect::<Result<_, _>>()?;
-    let _ = writeln!(md, "\n**{dur:.0} s time response** from rest, 1 µg step along x plus the reaction wheel at 3000 rpm on the bus (SpacecraftDisturbance core, quasi-steady + wheel; Rust cores at h = T = 1e-4 s). Chosen design: {}. ISS budget: one-third-octave bands of the payload acceleration over the last {:.0} s, mean (the quasi-steady part, below the vibratory requirement's band) removed:\n", label(&CHOSEN), runs[0].record);
-    let _ = writeln!(md, "| controller | first end-stop contact (s) | peak stroke (mm) | stroke at the end (mm) | worst ISS band ratio (band, axis) |\n|---|---|---|---|---|");
+    let _ = writeln!(md, "\n**{dur:.0} s time response** from rest, 1 µg step along x plus the reaction wheel at 3000 rpm on the bus (SpacecraftDisturbance core, quasi-steady + wheel; Rust cores at h = T = 1e-4 s). Chosen design: {}. Leg stroke: the largest |L_i − L0| (the legs are inclined, so it is below the x displacement, a/ω_n² = {:.3} mm for the chosen design). ISS budget: one-third-octave bands of the payload acceleration over the last {:.0} s, mean (the quasi-steady part, below the vibratory requirement's band) removed:\n", label(&CHOSEN), CHOSEN.steady_stroke(MICRO_G) * 1e3, runs[0].record);
+    let _ = writeln!(md, "| controller | first end-stop contact (s) | peak leg stroke (mm) | leg stroke at the end (mm) | worst ISS band ratio (band, axis) |\n|---|---|---|---|---|");
     for r in &runs {
         let _ = writeln!(
             md,
