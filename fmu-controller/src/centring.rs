@@ -264,6 +264,8 @@ pub struct Centring {
     pub l0: [f64; DOF],
     /// The discrete filter.
     pub filter: CentringFilter,
+    /// Its steady state per unit constant input.
+    pub steady: [f64; MAX_ORDER],
 }
 
 impl Centring {
@@ -289,11 +291,13 @@ impl Centring {
         let h_inv_t = k.h_p().transpose().try_inverse().ok_or_else(|| {
             ControllerError::Platform("H_p is singular at the nominal pose".into())
         })?;
+        let filter = CentringFilter::new(&params, sample_period);
         Ok(Some(Self {
             params,
             h_inv_t,
             l0: k.length,
-            filter: CentringFilter::new(&params, sample_period),
+            steady: steady_state(&filter, params.order as usize),
+            filter,
         }))
     }
 
@@ -338,25 +342,25 @@ impl Centring {
     }
 
     /// The state at the first sample: the filter in steady state on `inputs` (so that a
-    /// payload started where the legs are nominal sees no offset transient).
+    /// payload started where the legs are nominal sees no offset transient). No allocation.
     #[must_use]
     pub fn initial_state(&self, inputs: &Inputs) -> CentringState {
         let b = self.base_carried_pose(inputs);
-        let f = &self.filter;
-        // Steady w for a constant input: w = (I − Φ)⁻¹ (input) b.
-        let n = self.params.order as usize;
-        let mut m = DMatrix::<f64>::identity(n, n);
-        for r in 0..n {
-            for c in 0..n {
-                m[(r, c)] -= f.phi[r][c];
-            }
-        }
-        let g = DMatrix::from_fn(n, 1, |r, _| f.input[r]);
-        let ws = m.lu().solve(&g).unwrap_or_else(|| DMatrix::zeros(n, 1));
-        std::array::from_fn(|i| {
-            std::array::from_fn(|r| if r < n { ws[(r, 0)] * b[i] } else { 0.0 })
-        })
+        std::array::from_fn(|i| std::array::from_fn(|r| self.steady[r] * b[i]))
     }
+}
+
+/// The filter state in steady state for a unit constant input: `w = (I − Φ)⁻¹ (input)`.
+fn steady_state(f: &CentringFilter, n: usize) -> [f64; MAX_ORDER] {
+    let mut m = DMatrix::<f64>::identity(n, n);
+    for r in 0..n {
+        for c in 0..n {
+            m[(r, c)] -= f.phi[r][c];
+        }
+    }
+    let g = DMatrix::from_fn(n, 1, |r, _| f.input[r]);
+    let ws = m.lu().solve(&g).unwrap_or_else(|| DMatrix::zeros(n, 1));
+    std::array::from_fn(|r| if r < n { ws[(r, 0)] } else { 0.0 })
 }
 
 /// A controller's centring: `None` when off, else the filter and its state. The laws call
