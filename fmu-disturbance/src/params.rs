@@ -136,8 +136,10 @@ pub struct DisturbanceParams {
 
     /// Switch: sinusoidal base motion.
     pub sine_enabled: bool,
-    /// Amplitude (m for DOF 0–2, rad for 3–5).
+    /// Amplitude of a translation sine (DOF 0–2), m.
     pub sine_amplitude: f64,
+    /// Amplitude of a rotation sine (DOF 3–5), rad.
+    pub sine_rotation_amplitude: f64,
     /// Angular frequency, rad/s.
     pub sine_omega: f64,
     /// DOF 0..5 = x y z rx ry rz.
@@ -312,7 +314,7 @@ macro_rules! parameter_table {
 parameter_table! {
     Real "sample_period" [sample_period] "s", 1e-4, 1e-7, 1.0, "Sample period T of the stateful sources (random filter, flutter modes, thermal snap); their time is counted in whole samples t_k = t_start + k*T.";
     Boolean "sine_enabled" [sine_enabled] "", 1.0, 0.0, 1.0, "Switch: sinusoidal base motion (the paper's test).";
-    Real "sine_amplitude" [sine_amplitude] "", 1e-4, f64::NEG_INFINITY, f64::INFINITY, "Amplitude A of the base sine: m for sine_dof 0-2, rad for 3-5.";
+    Real "sine_amplitude" [sine_amplitude] "m", 1e-4, f64::NEG_INFINITY, f64::INFINITY, "Amplitude A of the base sine along x, y or z (sine_dof 0-2); a rotation sine takes sine_rotation_amplitude.";
     Real "sine_omega" [sine_omega] "rad/s", 60.6, 0.0, f64::INFINITY, "Angular frequency w of the base sine.";
     Integer "sine_dof" [sine_dof] "", 0.0, 0.0, 5.0, "DOF of the base sine: 0..5 = x y z rx ry rz.";
     Real "sine_phase" [sine_phase] "rad", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Phase p: pose = A sin(w (t - t0) + p) for t >= t0.";
@@ -475,14 +477,15 @@ parameter_table! {
     Boolean "random_stationary_start" [random_stationary_start] "", 1.0, 0.0, 1.0, "Start the random filter in its stationary distribution (no start-up transient) instead of at rest.";
     Boolean "quasi_steady_enabled" [quasi_steady_enabled] "", 0.0, 0.0, 1.0, "Switch: quasi-steady bus acceleration (atmospheric drag with its orbital variation, thrust) as base motion and bus force.";
     Real "quasi_steady_level" [quasi_steady_level] "m/s2", 9.80665e-6, f64::NEG_INFINITY, f64::INFINITY, "Level L of the quasi-steady acceleration (default 1 ug): a = L (min((t - t0)/D, 1) + e sin(2 pi (t - t0)/P + p)) along the direction.";
-    Real "quasi_steady_direction_x" [quasi_steady_direction[0]] "", 1.0, f64::NEG_INFINITY, f64::INFINITY, "Direction of the quasi-steady acceleration, component x in O (normalised by the model).";
-    Real "quasi_steady_direction_y" [quasi_steady_direction[1]] "", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Direction of the quasi-steady acceleration, component y in O.";
-    Real "quasi_steady_direction_z" [quasi_steady_direction[2]] "", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Direction of the quasi-steady acceleration, component z in O.";
+    Real "quasi_steady_direction_x" [quasi_steady_direction[0]] "1", 1.0, f64::NEG_INFINITY, f64::INFINITY, "Direction of the quasi-steady acceleration, component x in O (normalised by the model).";
+    Real "quasi_steady_direction_y" [quasi_steady_direction[1]] "1", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Direction of the quasi-steady acceleration, component y in O.";
+    Real "quasi_steady_direction_z" [quasi_steady_direction[2]] "1", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Direction of the quasi-steady acceleration, component z in O.";
     Real "quasi_steady_start_time" [quasi_steady_start_time] "s", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Start time t0 of the quasi-steady acceleration (the base is at rest before).";
     Real "quasi_steady_ramp_duration" [quasi_steady_ramp_duration] "s", 0.0, 0.0, f64::INFINITY, "Duration D of the linear ramp of the level from 0 at t0 (0: a step).";
-    Real "quasi_steady_orbit_variation" [quasi_steady_orbit_variation] "", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Relative amplitude e of the once-per-orbit variation of the drag (day/night density bulge).";
+    Real "quasi_steady_orbit_variation" [quasi_steady_orbit_variation] "1", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Relative amplitude e of the once-per-orbit variation of the drag (day/night density bulge).";
     Real "quasi_steady_orbit_period" [quasi_steady_orbit_period] "s", 5400.0, 1.0, f64::INFINITY, "Orbit period P of the drag variation.";
     Real "quasi_steady_orbit_phase" [quasi_steady_orbit_phase] "rad", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Phase p of the orbital variation at t0.";
+    Real "sine_rotation_amplitude" [sine_rotation_amplitude] "rad", 1e-4, f64::NEG_INFINITY, f64::INFINITY, "Amplitude A of the base sine about x, y or z (sine_dof 3-5); declared last so that the other value references stay as they were.";
 }
 
 const ZERO_HARMONIC: HarmonicParams = HarmonicParams {
@@ -511,6 +514,7 @@ impl DisturbanceParams {
         sample_period: 0.0,
         sine_enabled: false,
         sine_amplitude: 0.0,
+        sine_rotation_amplitude: 0.0,
         sine_omega: 0.0,
         sine_dof: 0,
         sine_phase: 0.0,

@@ -27,7 +27,12 @@ impl SineSource {
     /// Builds the source from validated parameters.
     pub fn new(p: &DisturbanceParams) -> Self {
         Self {
-            amplitude: p.sine_amplitude,
+            // One unit per parameter: m for the translations, rad for the rotations.
+            amplitude: if p.sine_dof < 3 {
+                p.sine_amplitude
+            } else {
+                p.sine_rotation_amplitude
+            },
             omega: p.sine_omega,
             dof: p.sine_dof.clamp(0, 5) as usize,
             phase: p.sine_phase,
