@@ -490,6 +490,45 @@ pub fn quasi_steady_run(
     })
 }
 
+/// A log-log SVG of the curves (f in Hz, |T|), the paper's first.
+fn svg(fs: &[f64], curves: &[(String, &[f64])]) -> String {
+    let (w, h, l, r, t, b) = (760.0, 460.0, 70.0, 250.0, 20.0, 50.0);
+    let (x0, x1) = (fs[0].log10(), fs[fs.len() - 1].log10());
+    let (y0, y1) = (-12.0f64, 1.0f64);
+    let px = |f: f64| l + (f.log10() - x0) / (x1 - x0) * (w - l - r);
+    let py = |v: f64| t + (y1 - v.max(1e-30).log10().clamp(y0, y1)) / (y1 - y0) * (h - t - b);
+    let mut o = format!("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\"><rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
+    for e in (x0 as i32)..=(x1 as i32) {
+        let x = px(10f64.powi(e));
+        let _ = write!(o, "<line x1=\"{x:.1}\" y1=\"{t}\" x2=\"{x:.1}\" y2=\"{:.1}\" stroke=\"#ddd\"/><text x=\"{x:.1}\" y=\"{:.1}\" text-anchor=\"middle\">1e{e}</text>", h - b, h - b + 16.0);
+    }
+    for e in (y0 as i32..=y1 as i32).step_by(2) {
+        let y = py(10f64.powi(e));
+        let _ = write!(o, "<line x1=\"{l}\" y1=\"{y:.1}\" x2=\"{:.1}\" y2=\"{y:.1}\" stroke=\"#ddd\"/><text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">1e{e}</text>", w - r, l - 6.0, y + 4.0);
+    }
+    let _ = write!(o, "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">frequency (Hz)</text><text x=\"16\" y=\"{:.1}\" transform=\"rotate(-90 16 {:.1})\" text-anchor=\"middle\">|x → x| transmissibility</text>", (l + w - r) / 2.0, h - 12.0, (t + h - b) / 2.0, (t + h - b) / 2.0);
+    let colours = [
+        "black", "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+    ];
+    for (k, (name, v)) in curves.iter().enumerate() {
+        let pts: Vec<String> = fs
+            .iter()
+            .zip(v.iter())
+            .map(|(f, y)| format!("{:.1},{:.1}", px(*f), py(*y)))
+            .collect();
+        let col = colours[k % colours.len()];
+        let _ = write!(
+            o,
+            "<polyline fill=\"none\" stroke=\"{col}\" stroke-width=\"1.6\" points=\"{}\"/>",
+            pts.join(" ")
+        );
+        let ly = t + 16.0 + 18.0 * k as f64;
+        let _ = write!(o, "<line x1=\"{:.1}\" y1=\"{ly:.1}\" x2=\"{:.1}\" y2=\"{ly:.1}\" stroke=\"{col}\" stroke-width=\"2\"/><text x=\"{:.1}\" y=\"{:.1}\">{name}</text>", w - r + 10.0, w - r + 30.0, w - r + 36.0, ly + 4.0);
+    }
+    o.push_str("</svg>\n");
+    o
+}
+
 fn label(p: &CentringParams) -> String {
     format!(
         "order {}, ζ = {}, ω_n = 2π·{} rad/s",
@@ -560,10 +599,16 @@ pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
         csv.push('\n');
     }
     std::fs::write(out.join("centring_transmissibility.csv"), csv).map_err(|e| e.to_string())?;
+    let mut named: Vec<(String, &[f64])> = vec![("paper (no centring)".into(), &t0[..])];
+    for (d, cv) in shown.iter().zip(&curves) {
+        named.push((label(d), &cv[..]));
+    }
+    std::fs::write(out.join("centring_transmissibility.svg"), svg(&fs, &named))
+        .map_err(|e| e.to_string())?;
 
     let _ = writeln!(md, "\n## Stroke centring under quasi-steady acceleration\n");
     let _ = writeln!(md, "The paper's LADRC holds the payload at an inertial pose, so a quasi-steady bus acceleration (drag, thrust) uses up the ±10 mm stroke in about 45 s at 1 µg. `centring_bandwidth` ω_n (LadrcController, PdController) adds a low-bandwidth loop on the **leg lengths** (`leg_length_1…6`: what the isolator measures itself, no spacecraft data bus): b̂ = y − H_p⁻ᵀ(L − L0) is the inertial pose that puts the legs at nominal length, and the reference becomes r + F(s)·b̂ with its rate fed forward (complementary filter: the payload follows the base below ω_n). Order 2: 1 − F = s²/(s² + 2ζω_n s + ω_n²), steady stroke a/ω_n², leakage ≈ 2ζω_n/ω. Order 3: 1 − F = s²(s + (2ζ+1)ω_n)/((s + ω_n)(s² + 2ζω_n s + ω_n²)), stroke (2ζ+1)a/ω_n², leakage ≈ (2ζ+1)ω_n²/ω². F is discretised exactly for a piecewise-linear input (triangle hold); ω_n = 0 is the paper's controller bit for bit.\n");
-    let _ = writeln!(md, "**Exact sampled-data x→x transmissibility** (the loop of the exact section with the leg-length measurement; the controller identified from the controller's own code, second-order base hold as in the FMUs; curves in `centring_transmissibility.csv`):\n");
+    let _ = writeln!(md, "**Exact sampled-data x→x transmissibility** (the loop of the exact section with the leg-length measurement; the controller identified from the controller's own code, second-order base hold as in the FMUs; curves in `centring_transmissibility.csv`):\n\n![centred transmissibility](centring_transmissibility.svg)\n");
     let _ = write!(md, "| f (Hz) | paper |");
     for d in &shown {
         let _ = write!(md, " {} |", label(d));
