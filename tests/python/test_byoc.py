@@ -293,3 +293,17 @@ def test_fmus_expose_the_nominal_geometry(model, rust_fmus):
                               output_interval=1e-4, output=["nominal_h_p_5_2", "nominal_b_6_3"])
             assert g["nominal_h_p_5_2"] == pl["nominal_h_p_5_2"][-1]
             assert g["nominal_b_6_3"] == pl["nominal_b_6_3"][-1]
+
+
+def test_python_run_preloads_libraries(tmp_path):
+    """`maglev_cosim run --preload LIB`: loaded globally before the FMUs; a bad one is a clear
+    error naming it."""
+    osc = require_fmu(paths.fmu_dir("fmi2", ROOT) / "Oscillator.fmu")
+    base = [sys.executable, "-m", "maglev_cosim", "run", "--fmu", str(osc), "--step", "1e-3",
+            "--stop-time", "0.01", "-o", str(tmp_path / "o.csv"), "--quiet"]
+    bad = subprocess.run(base + ["--preload", str(tmp_path / "nope.so")], capture_output=True, text=True)
+    assert bad.returncode == 1 and "nope.so: preload: cannot load" in bad.stderr, bad.stderr
+    import ctypes.util
+    libm = ctypes.util.find_library("m")
+    _run(base + ["--preload", libm])
+    assert (tmp_path / "o.csv").read_text().count("\n") == 12  # header + t = 0 ... 0.01
