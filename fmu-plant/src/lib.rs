@@ -1,6 +1,6 @@
 //! `StewartPlatform`: the plant FMU — the paper's 6-DOF maglev (or elastic) Stewart platform,
 //! the `stewart` dynamics core behind the shared export layer, with exactly the variables of
-//! `shared/interface.md`. It knows nothing of any controller: leg forces come in as inputs.
+//! `docs/interface.md`. It knows nothing of any controller: leg forces come in as inputs.
 //!
 //! Across a communication step the base motion is held to second order from the values at the
 //! step's start (translation p + v·τ + ½a·τ²; the base rotation vector θ + ω·τ + ½α·τ², a

@@ -1,4 +1,4 @@
-"""`crosscheck` and the comparison to ε of ../shared/interface.md."""
+"""`crosscheck` and the comparison to ε of docs/interface.md."""
 
 import subprocess
 import sys

@@ -1,4 +1,4 @@
-"""Where the project's files are (../shared/interface.md)."""
+"""Where the project's files are (docs/interface.md)."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
 """Units of recorded signals: from the FMUs' model descriptions of a system, or from the
-interface contract's names (../shared/interface.md)."""
+interface contract's names (docs/interface.md)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from typing import Dict, Optional
 
 _T, _R = "xyz", ("rx", "ry", "rz")
 
-#: variable name (regex, full match) -> unit, per ../shared/interface.md
+#: variable name (regex, full match) -> unit, per docs/interface.md
 INTERFACE_UNITS = [
     (r"(payload|base|init|ref)_[xyz]", "m"),
     (r"(payload|base|init|ref)_r[xyz]", "rad"),
