@@ -39,6 +39,9 @@
 //! `centring_bandwidth` = 0 (the default) switches the centring off: the controller is then
 //! exactly (bit for bit) the one without it, and the leg-length inputs are not read.
 
+// Negated comparisons (`!(x >= 0.0)`) reject NaN too; index loops mirror the matrix formulas.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
 use crate::error::ControllerError;
 use crate::io::{Inputs, DOF};
 use crate::sampled::ParamSpec;
