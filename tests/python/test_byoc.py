@@ -71,9 +71,10 @@ def test_pythonfmu_as_built_fails_validation_and_the_repair_makes_it_clean(tmp_p
     units = {v.name: v.unit for v in md.modelVariables}
     # interface names get the interface's units, the template's parameters those of their
     # descriptions
-    assert units["leg_force_3"] == "N" and units["leg_length_2"] == "m"
-    assert units["leg_velocity_6"] == "m/s"
+    assert units["leg_force_3"] == "N" and units["payload_y"] == "m"
+    assert units["payload_wz"] == "rad/s" and units["payload_rx"] == "rad"
     assert units["leg_kp"] == "N/m" and units["leg_kd"] == "N.s/m"
+    assert units["height"] == "m" and units["top_pair_half_angle"] == "rad"
     inputs = {v.valueReference for v in md.modelVariables if v.causality == "input"}
     for out in md.outputs:
         assert {v.valueReference for v in out.dependencies} == inputs
@@ -97,10 +98,18 @@ def test_python_outputs_are_direct_feedthrough(py_fmu):
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
     s.exitInitializationMode()
-    s.setReal([vr["leg_velocity_1"], vr["leg_length_2"]], [0.01, 0.162 + 1e-4])
-    f = s.getReal([vr["leg_force_1"], vr["leg_force_2"], vr["leg_force_3"]])
-    assert f == pytest.approx([-200 * 0.01, -3000 * 1e-4, 0.0], abs=1e-12)
-    s.setReal([vr["leg_velocity_1"]], [1.0])  # -200 N: clamped at the force limit
+    # H_p from the plant's calculated parameters: the template's own H_p must agree
+    from fmpy import simulate_fmu
+    plant = simulate_fmu(str(paths.fmu_dir("fmi2", ROOT) / "StewartPlatform.fmu"), stop_time=1e-4,
+                         output_interval=1e-4,
+                         output=[f"nominal_h_p_{r}_{c}" for r in (3, 4) for c in range(1, 7)])
+    tau_z = [plant[f"nominal_h_p_3_{c}"][-1] for c in range(1, 7)]
+    arm_x = [plant[f"nominal_h_p_4_{c}"][-1] for c in range(1, 7)]
+    s.setReal([vr["payload_vz"], vr["payload_rx"]], [0.01, 1e-4])
+    f = s.getReal([vr[f"leg_force_{c}"] for c in range(1, 7)])
+    want = [-200 * 0.01 * tz - 3000 * 1e-4 * ax for tz, ax in zip(tau_z, arm_x)]
+    assert f == pytest.approx(want, rel=1e-12, abs=1e-15)
+    s.setReal([vr["payload_vz"]], [2.0])  # -195 N: clamped at the force limit
     assert s.getReal([vr["leg_force_1"]]) == [-100.0]
     s.terminate()
     s.freeInstance()
@@ -184,8 +193,8 @@ def test_template_amplitudes_against_ladrc_and_passive(responses):
     # to inertial space: better than the uncontrolled platform, short of the LADRC
     assert 5.50e-8 < a_rust < 0.8 * 9.27e-7, a_rust
     assert a_rust == pytest.approx(6.578e-7, rel=1e-3)
-    # in parallel with the legs: the base is coupled in, the isolation is lost
-    assert 0.5 * 1e-4 < a_py < 1e-4, a_py
+    # the same law written twice (Rust on the wrapper, Python in getters): the same response
+    assert a_py == pytest.approx(a_rust, rel=1e-9)
 
 
 def test_fit_command_prints_the_amplitude(responses):
@@ -218,7 +227,7 @@ def test_cosim_loads_libpython_itself_and_info_reads_only_xml(py_fmu, cosim_exe,
             if not i.filename.startswith("binaries/"):
                 b.writestr(i, a.read(i.filename))
     r = _run([cosim_exe, "info", stripped], env=env)
-    assert "leg_force_1" in r.stdout and "leg_length_1 leg_velocity_1" in r.stdout
+    assert "leg_force_1" in r.stdout and "leg_force_1 <- payload_x payload_y" in r.stdout
     bad = subprocess.run([str(cosim_exe), "check", str(stripped)], capture_output=True, text=True)
     assert bad.returncode == 1
     # one error line, on stderr only
@@ -251,11 +260,11 @@ def test_evaluate_runs_on_the_python_template(py_fmu, tmp_path):
                         text.split("## Swept sine")[0], re.M)}
     assert rows["LADRC"] == pytest.approx(5.50e-8, rel=2e-3)
     assert rows["passive"] == pytest.approx(9.27e-7, rel=2e-3)
-    assert 0.5e-4 < rows["LegDamperPy"] < 1e-4
+    assert rows["LegDamperPy"] == pytest.approx(6.58e-7, rel=2e-3)
     # the swept sine at 60.6 rad/s is the time response divided by the base amplitude
     sweep = re.search(r"^\| 60.6 \| ([0-9.e+-]+) \| ([0-9.e+-]+) \| ([0-9.e+-]+) \|", text, re.M)
     assert float(sweep.group(3)) == pytest.approx(rows["passive"] / 1e-4, rel=2e-3)
-    assert "plant.leg_velocity_3 -> controller.leg_velocity_3" in text
+    assert "plant.payload_wy -> controller.payload_wy" in text
     assert "worst ISS ratio" in text
     for png in ("time_response.png", "transmissibility.png"):
         assert (out / png).stat().st_size > 10_000
