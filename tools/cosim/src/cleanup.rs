@@ -28,7 +28,9 @@ pub fn unregister(dir: &Path) {
 
 fn remove_all() {
     // A thread that panicked while holding the lock still leaves a usable list.
-    let f = FOLDERS.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let f = FOLDERS
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     for d in f.iter() {
         let _ = std::fs::remove_dir_all(d);
     }

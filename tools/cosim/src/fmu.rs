@@ -201,7 +201,11 @@ pub struct Description {
 /// Parses a model description and checks it has a Co-Simulation interface.
 fn parse_description(file: &str, xml: &str) -> Result<(ModelDescription, FmiVersion)> {
     let at = |e: model_description::Error| {
-        Error::new(file, format!("modelDescription.xml: {}", e.element), e.problem)
+        Error::new(
+            file,
+            format!("modelDescription.xml: {}", e.element),
+            e.problem,
+        )
     };
     let md = ModelDescription::from_xml(xml).map_err(at)?;
     let version = model_description::detect_version(xml).map_err(at)?;

@@ -145,7 +145,13 @@ fn variables(s: &mut String, fmu: &Description) {
     let md = &fmu.md;
     let _ = writeln!(s, "variables ({}):", md.variables.len());
     // Columns as wide as their longest entry, so that long names keep the table aligned.
-    let w = md.variables.iter().map(|v| v.name.chars().count()).max().unwrap_or(0).max(28);
+    let w = md
+        .variables
+        .iter()
+        .map(|v| v.name.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(28);
     let wu = md
         .variables
         .iter()

@@ -263,7 +263,10 @@ fn run_system(a: &RunArgs) -> Result<(), cosim::Error> {
         (Some(s), _) => SystemDescription::load(s, &a.resources)?,
         (None, false) => {
             let d = SystemDescription::quick(&a.fmus)?;
-            eprint!("{}", quick_wiring(&d, &a.fmus, &a.params, a.input.as_deref())?);
+            eprint!(
+                "{}",
+                quick_wiring(&d, &a.fmus, &a.params, a.input.as_deref())?
+            );
             d
         }
         (None, true) => {
@@ -292,9 +295,14 @@ fn quick_wiring(
     let table: Vec<String> = input
         .and_then(|p| std::fs::read_to_string(p).ok())
         .and_then(|t| t.lines().next().map(str::to_string))
-        .map(|h| h.split(',').map(|c| c.trim().trim_matches('"').to_string()).collect())
+        .map(|h| {
+            h.split(',')
+                .map(|c| c.trim().trim_matches('"').to_string())
+                .collect()
+        })
         .unwrap_or_default();
-    let mut s = String::from("cosim: quick mode wiring (inputs take the outputs of the same name):\n");
+    let mut s =
+        String::from("cosim: quick mode wiring (inputs take the outputs of the same name):\n");
     for c in &d.connections {
         let _ = writeln!(
             s,
@@ -326,18 +334,24 @@ fn quick_wiring(
                 .last();
             let keeps = match set {
                 Some(x) => format!("{x} (--param)"),
-                None => v.start.as_ref().map_or("its default (no start value)".into(), |st| {
-                    let t = match st {
-                        model_description::Start::Real(x) => model_description::format_f64(*x),
-                        model_description::Start::Integer(i) => i.to_string(),
-                        model_description::Start::Boolean(b) => b.to_string(),
-                        model_description::Start::String(t) => format!("\"{t}\""),
-                    };
-                    format!("{t} (start value)")
-                }),
+                None => v
+                    .start
+                    .as_ref()
+                    .map_or("its default (no start value)".into(), |st| {
+                        let t = match st {
+                            model_description::Start::Real(x) => model_description::format_f64(*x),
+                            model_description::Start::Integer(i) => i.to_string(),
+                            model_description::Start::Boolean(b) => b.to_string(),
+                            model_description::Start::String(t) => format!("\"{t}\""),
+                        };
+                        format!("{t} (start value)")
+                    }),
             };
             let unit = desc.unit_of(v).map(|u| format!(" {u}")).unwrap_or_default();
-            let _ = writeln!(s, "cosim: warning: input {key} is not connected: it keeps {keeps}{unit}");
+            let _ = writeln!(
+                s,
+                "cosim: warning: input {key} is not connected: it keeps {keeps}{unit}"
+            );
         }
     }
     Ok(s)

@@ -62,8 +62,13 @@ pub fn pack_ssp_from(
                 ),
             ));
         };
-        let bytes = std::fs::read(&p)
-            .map_err(|e| Error::new(&shown, format!("Component {}@source", c.name), format!("cannot read {}: {e}", p.display())))?;
+        let bytes = std::fs::read(&p).map_err(|e| {
+            Error::new(
+                &shown,
+                format!("Component {}@source", c.name),
+                format!("cannot read {}: {e}", p.display()),
+            )
+        })?;
         models.push(read_model_description(&p, &bytes)?);
         let name = clean(&c.source);
         if !entries.iter().any(|(n, _)| *n == name) {

@@ -562,8 +562,12 @@ impl SystemDescription {
             if !o.resolve_parameters {
                 return Ok(None);
             }
-            let p = resolve_source(o.base, src, o.resources)
-                .ok_or_else(|| o.err(el, format!("parameter source '{src}' not found ({})", o.looked_in())))?;
+            let p = resolve_source(o.base, src, o.resources).ok_or_else(|| {
+                o.err(
+                    el,
+                    format!("parameter source '{src}' not found ({})", o.looked_in()),
+                )
+            })?;
             let shown = o.show(&p);
             let text = std::fs::read_to_string(&p)
                 .map_err(|e| Error::new(&shown, "", format!("cannot read: {e}")))?;

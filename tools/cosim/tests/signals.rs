@@ -37,7 +37,10 @@ fn stopped_by(signal: &str, code: i32) {
         .expect("cosim runs");
     let t0 = Instant::now();
     while unpacked(&tmp) < 2 {
-        assert!(t0.elapsed() < Duration::from_secs(60), "the FMUs were never unpacked");
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "the FMUs were never unpacked"
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
     std::thread::sleep(Duration::from_millis(200)); // running now
@@ -47,8 +50,18 @@ fn stopped_by(signal: &str, code: i32) {
         .unwrap();
     assert!(st.success());
     let out = child.wait_with_output().unwrap();
-    assert_eq!(out.status.code(), Some(code), "{}", String::from_utf8_lossy(&out.stderr));
-    assert_eq!(unpacked(&tmp), 0, "temporary folders left behind in {}", tmp.display());
+    assert_eq!(
+        out.status.code(),
+        Some(code),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        unpacked(&tmp),
+        0,
+        "temporary folders left behind in {}",
+        tmp.display()
+    );
     assert!(String::from_utf8_lossy(&out.stderr).contains("temporary folders removed"));
 }
 

@@ -95,8 +95,8 @@ impl LegDamper {
         platform: &PlatformParams,
         param: &dyn Fn(&str) -> f64,
     ) -> Result<Self, ControllerError> {
-        let hp = stewart::nominal_h_p(platform)
-            .map_err(|e| ControllerError::Platform(e.to_string()))?;
+        let hp =
+            stewart::nominal_h_p(platform).map_err(|e| ControllerError::Platform(e.to_string()))?;
         let sample_period = param("sample_period");
         let force_limit = param("force_limit");
         if !(sample_period.is_finite() && sample_period > 0.0) {
