@@ -414,6 +414,8 @@ pub struct QuasiSteadyRun {
     pub worst_iss: (f64, f64, usize),
     /// Record length, s.
     pub record: f64,
+    /// One-third-octave bands of the payload acceleration x, y, z (mean removed).
+    pub bands: Vec<crate::octave::BandSpectrum>,
 }
 
 /// 600 s from rest under 1 µg along x (a step at t = 0) plus the reaction wheel on the bus at
@@ -487,6 +489,7 @@ pub fn quasi_steady_run(
         final_stroke: last,
         worst_iss: worst_ratio(&bands),
         record: n_rec as f64 * h,
+        bands,
     })
 }
 
@@ -527,6 +530,28 @@ fn svg(fs: &[f64], curves: &[(String, &[f64])]) -> String {
     }
     o.push_str("</svg>\n");
     o
+}
+
+/// `centring_bands.csv`: the ISS one-third-octave budget of the payload in the quasi-steady
+/// runs (band centre, limit, RMS per axis in µg, per run).
+fn bands_csv(out: &Path, runs: &[QuasiSteadyRun]) -> Result<(), String> {
+    let mut csv = String::from("run,band_hz,iss_limit_ug,x_ug,y_ug,z_ug\n");
+    for r in runs {
+        for (k, b) in r.bands[0].bands.iter().enumerate() {
+            let lim = crate::octave::iss_limit_micro_g(b.centre).unwrap_or(f64::NAN);
+            let _ = writeln!(
+                csv,
+                "\"{}\",{:.6},{:.6e},{:.6e},{:.6e},{:.6e}",
+                r.label,
+                b.centre,
+                lim,
+                r.bands[0].rms[k] / MICRO_G,
+                r.bands[1].rms[k] / MICRO_G,
+                r.bands[2].rms[k] / MICRO_G
+            );
+        }
+    }
+    std::fs::write(out.join("centring_bands.csv"), csv).map_err(|e| e.to_string())
 }
 
 fn label(p: &CentringParams) -> String {
@@ -658,7 +683,7 @@ pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
         })
         .into_iter()
         .collect::<Result<_, _>>()?;
-    let _ = writeln!(md, "\n**{dur:.0} s time response** from rest, 1 µg step along x plus the reaction wheel at 3000 rpm on the bus (SpacecraftDisturbance core, quasi-steady + wheel; Rust cores at h = T = 1e-4 s). Chosen design: {}. Leg stroke: the largest |L_i − L0| (the legs are inclined, so it is below the x displacement, a/ω_n² = {:.3} mm for the chosen design). ISS budget: one-third-octave bands of the payload acceleration over the last {:.0} s, mean (the quasi-steady part, below the vibratory requirement's band) removed:\n", label(&CHOSEN), CHOSEN.steady_stroke(MICRO_G) * 1e3, runs[0].record);
+    let _ = writeln!(md, "\n**{dur:.0} s time response** from rest, 1 µg step along x plus the reaction wheel at 3000 rpm on the bus (SpacecraftDisturbance core, quasi-steady + wheel; Rust cores at h = T = 1e-4 s). Chosen design: {}. Leg stroke: the largest |L_i − L0| (the legs are inclined, so it is below the x displacement, a/ω_n² = {:.3} mm for the chosen design). ISS budget: one-third-octave bands of the payload acceleration over the last {:.0} s, mean (the quasi-steady part, below the vibratory requirement's band) removed; every band in `centring_bands.csv`:\n", label(&CHOSEN), CHOSEN.steady_stroke(MICRO_G) * 1e3, runs[0].record);
     let _ = writeln!(md, "| controller | first end-stop contact (s) | peak leg stroke (mm) | leg stroke at the end (mm) | worst ISS band ratio (band, axis) |\n|---|---|---|---|---|");
     for r in &runs {
         let _ = writeln!(
@@ -700,18 +725,27 @@ pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
     let log2s = if quick { 17 } else { 20 };
     let case = Case::new(Platform::Maglev, Control::PAPER_LADRC);
     let settle = scenarios::settle_time(&case)?;
-    let scen: Vec<_> = crate::parallel::map(&[Disturbance::BROADBAND, Disturbance::WHEEL], |d| {
-        let mut lp = CentredLoop::new(CHOSEN);
+    let jobs: Vec<(Disturbance, CentringParams)> = [Disturbance::BROADBAND, Disturbance::WHEEL]
+        .iter()
+        .flat_map(|d| [(*d, CentringParams::default()), (*d, CHOSEN)])
+        .collect();
+    let scen: Vec<_> = crate::parallel::map(&jobs, |(d, c)| {
+        let mut lp = CentredLoop::new(*c);
         scenarios::run_on(&mut lp, d, None, log2s, settle)
     })
     .into_iter()
     .collect::<Result<_, _>>()?;
-    let _ = writeln!(md, "\n**The report's scenarios with the chosen centring** (as in the budgets section: settle {settle:.1} s, record 2^{log2s} samples):\n\n| scenario | worst ISS band ratio (band, axis) | peak stroke (µm) |\n|---|---|---|");
-    for s in &scen {
+    let _ = writeln!(md, "\n**The report's scenarios with the chosen centring** beside the paper's controller (as in the budgets section: settle {settle:.1} s, record 2^{log2s} samples):\n\n| scenario | controller | worst ISS band ratio (band, axis) | peak stroke (µm) |\n|---|---|---|---|");
+    for (s, (_, c)) in scen.iter().zip(&jobs) {
         let (q, f, d) = s.worst_iss_ratio();
+        let who = if c.bandwidth == 0.0 {
+            "paper".to_string()
+        } else {
+            label(c)
+        };
         let _ = writeln!(
             md,
-            "| {} | {:.3e} ({:.3} Hz, {}) | {:.3} |",
+            "| {} | {who} | {:.3e} ({:.3} Hz, {}) | {:.3} |",
             s.disturbance.label(),
             q,
             f,
@@ -719,6 +753,7 @@ pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
             s.peak_stroke * 1e6
         );
     }
+    bands_csv(out, &runs)?;
     Ok(())
 }
 
