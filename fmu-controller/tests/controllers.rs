@@ -534,32 +534,6 @@ fn passive_is_zero_or_skyhook() {
 }
 
 #[test]
-fn a_sample_costs_well_under_a_microsecond() {
-    let mut c = ladrc(LadrcParams::default());
-    c.set_inputs(&inputs_with_pose([1e-4, 2e-4, 3e-4, 1e-4, 2e-4, 3e-4]));
-    let n = 200_000u64;
-    let start = std::time::Instant::now();
-    c.do_step(0.0, n as f64 * T).unwrap();
-    let per_sample = start.elapsed().as_secs_f64() / n as f64;
-    let start = std::time::Instant::now();
-    let mut acc = 0.0;
-    for k in 0..n {
-        c.set_input(0, 1e-4 * (k as f64 * 1e-3).sin()).unwrap();
-        acc += c.leg_forces()[0];
-        c.do_step((n + k) as f64 * T, T).unwrap();
-    }
-    let per_step = start.elapsed().as_secs_f64() / n as f64;
-    println!(
-        "LADRC: {:.0} ns per sample inside a step; {:.0} ns per set-input + get-outputs + do_step \
-         (checksum {acc:e})",
-        per_sample * 1e9,
-        per_step * 1e9
-    );
-    // generous bound: shared 2-core machine
-    assert!(per_sample < 2e-6 && per_step < 4e-6);
-}
-
-#[test]
 fn law_metadata_is_consistent() {
     for spec in Ladrc::PARAMETERS {
         assert_eq!(

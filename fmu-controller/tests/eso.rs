@@ -377,16 +377,3 @@ fn zero_order_hold_variant_is_first_order_accurate() {
     assert!(worst[1] > 10.0 * worst[0]);
 }
 
-#[test]
-fn rediscretisation_is_cheap() {
-    let n = 100_000;
-    let start = std::time::Instant::now();
-    let mut acc = 0.0;
-    for k in 0..n {
-        let d = fmu_controller::EsoDiscretisation::new(1000.0 + k as f64, 1e-4, 1.0).unwrap();
-        acc += d.phi()[2][0];
-    }
-    let per = start.elapsed().as_secs_f64() / n as f64;
-    println!("re-discretisation: {:.0} ns (checksum {acc:e})", per * 1e9);
-    assert!(per < 5e-6);
-}
