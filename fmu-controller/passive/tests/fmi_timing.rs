@@ -34,8 +34,8 @@ fn declares_every_controller_input_and_ignores_pose_and_reference() {
     let inputs = capi::names_with_causality("input");
     assert_eq!(
         inputs,
-        fmu_controller::INPUT_NAMES,
-        "pose, reference, then velocity"
+        fmu_controller::INPUT_NAMES[..18],
+        "pose, reference, then velocity (no leg lengths: no centring)"
     );
     for ver in capi::VERSIONS {
         let fmu = capi::Fmu::new(ver, "passive");
