@@ -121,8 +121,10 @@ pub struct SnapEventParams {
     pub time: f64,
     /// 0: impulse (modal velocity jump); 1: step (shift of the modal equilibrium).
     pub kind: i64,
-    /// m/s for an impulse, m for a step; 0 switches the event off.
+    /// Modal velocity jump of an impulse, m/s; 0 switches an impulse off.
     pub magnitude: f64,
+    /// Shift of the modal equilibrium by a step, m; 0 switches a step off.
+    pub shift: f64,
 }
 
 /// All parameters of the SpacecraftDisturbance model. Field names are the FMU names; array
@@ -454,16 +456,16 @@ parameter_table! {
     Real "thermal_snap_period" [thermal_snap_period] "s", 0.0, 0.0, f64::INFINITY, "Repeat period of the snap events, e.g. the orbit period (0: each event once).";
     Real "thermal_snap_1_time" [thermal_snap[0].time] "s", 1.0, f64::NEG_INFINITY, f64::INFINITY, "Time of snap event 1 (applied at the first sample at or after it).";
     Integer "thermal_snap_1_kind" [thermal_snap[0].kind] "", 0.0, 0.0, 1.0, "Kind of snap event 1: 0 impulse (modal velocity jump), 1 step (shift of the modal equilibrium).";
-    Real "thermal_snap_1_magnitude" [thermal_snap[0].magnitude] "", 1e-3, f64::NEG_INFINITY, f64::INFINITY, "Magnitude of snap event 1: m/s (modal velocity jump) for an impulse, m (equilibrium shift) for a step; 0: event off.";
+    Real "thermal_snap_1_magnitude" [thermal_snap[0].magnitude] "m/s", 1e-3, f64::NEG_INFINITY, f64::INFINITY, "Modal velocity jump of snap event 1 when it is an impulse (kind 0); a step takes thermal_snap_1_shift. 0: the impulse is off.";
     Real "thermal_snap_2_time" [thermal_snap[1].time] "s", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Time of snap event 2 (applied at the first sample at or after it).";
     Integer "thermal_snap_2_kind" [thermal_snap[1].kind] "", 0.0, 0.0, 1.0, "Kind of snap event 2: 0 impulse (modal velocity jump), 1 step (shift of the modal equilibrium).";
-    Real "thermal_snap_2_magnitude" [thermal_snap[1].magnitude] "", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Magnitude of snap event 2: m/s (modal velocity jump) for an impulse, m (equilibrium shift) for a step; 0: event off.";
+    Real "thermal_snap_2_magnitude" [thermal_snap[1].magnitude] "m/s", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Modal velocity jump of snap event 2 when it is an impulse (kind 0); a step takes thermal_snap_2_shift. 0: the impulse is off.";
     Real "thermal_snap_3_time" [thermal_snap[2].time] "s", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Time of snap event 3 (applied at the first sample at or after it).";
     Integer "thermal_snap_3_kind" [thermal_snap[2].kind] "", 0.0, 0.0, 1.0, "Kind of snap event 3: 0 impulse (modal velocity jump), 1 step (shift of the modal equilibrium).";
-    Real "thermal_snap_3_magnitude" [thermal_snap[2].magnitude] "", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Magnitude of snap event 3: m/s (modal velocity jump) for an impulse, m (equilibrium shift) for a step; 0: event off.";
+    Real "thermal_snap_3_magnitude" [thermal_snap[2].magnitude] "m/s", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Modal velocity jump of snap event 3 when it is an impulse (kind 0); a step takes thermal_snap_3_shift. 0: the impulse is off.";
     Real "thermal_snap_4_time" [thermal_snap[3].time] "s", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Time of snap event 4 (applied at the first sample at or after it).";
     Integer "thermal_snap_4_kind" [thermal_snap[3].kind] "", 0.0, 0.0, 1.0, "Kind of snap event 4: 0 impulse (modal velocity jump), 1 step (shift of the modal equilibrium).";
-    Real "thermal_snap_4_magnitude" [thermal_snap[3].magnitude] "", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Magnitude of snap event 4: m/s (modal velocity jump) for an impulse, m (equilibrium shift) for a step; 0: event off.";
+    Real "thermal_snap_4_magnitude" [thermal_snap[3].magnitude] "m/s", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Modal velocity jump of snap event 4 when it is an impulse (kind 0); a step takes thermal_snap_4_shift. 0: the impulse is off.";
     Boolean "random_enabled" [random_enabled] "", 0.0, 0.0, 1.0, "Switch: broadband band-limited Gaussian base acceleration.";
     Integer "random_seed" [random_seed] "", 1.0, 0.0, 2147483647.0, "Seed of the broadband random source (same seed, same output bit for bit).";
     Real "random_f_low" [random_f_low] "Hz", 1.0, 1e-9, f64::INFINITY, "Lower band edge (4th-order Butterworth high-pass corner).";
@@ -486,6 +488,10 @@ parameter_table! {
     Real "quasi_steady_orbit_period" [quasi_steady_orbit_period] "s", 5400.0, 1.0, f64::INFINITY, "Orbit period P of the drag variation.";
     Real "quasi_steady_orbit_phase" [quasi_steady_orbit_phase] "rad", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Phase p of the orbital variation at t0.";
     Real "sine_rotation_amplitude" [sine_rotation_amplitude] "rad", 1e-4, f64::NEG_INFINITY, f64::INFINITY, "Amplitude A of the base sine about x, y or z (sine_dof 3-5); declared last so that the other value references stay as they were.";
+    Real "thermal_snap_1_shift" [thermal_snap[0].shift] "m", 1e-3, f64::NEG_INFINITY, f64::INFINITY, "Shift of the modal equilibrium by snap event 1 when it is a step (kind 1); an impulse takes thermal_snap_1_magnitude. 0: the step is off. Declared after the original table so that the other value references stay as they were.";
+    Real "thermal_snap_2_shift" [thermal_snap[1].shift] "m", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Shift of the modal equilibrium by snap event 2 when it is a step (kind 1); an impulse takes thermal_snap_2_magnitude. 0: the step is off. Declared after the original table so that the other value references stay as they were.";
+    Real "thermal_snap_3_shift" [thermal_snap[2].shift] "m", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Shift of the modal equilibrium by snap event 3 when it is a step (kind 1); an impulse takes thermal_snap_3_magnitude. 0: the step is off. Declared after the original table so that the other value references stay as they were.";
+    Real "thermal_snap_4_shift" [thermal_snap[3].shift] "m", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Shift of the modal equilibrium by snap event 4 when it is a step (kind 1); an impulse takes thermal_snap_4_magnitude. 0: the step is off. Declared after the original table so that the other value references stay as they were.";
 }
 
 const ZERO_HARMONIC: HarmonicParams = HarmonicParams {
@@ -506,6 +512,7 @@ const ZERO_SNAP: SnapEventParams = SnapEventParams {
     time: 0.0,
     kind: 0,
     magnitude: 0.0,
+    shift: 0.0,
 };
 
 impl DisturbanceParams {

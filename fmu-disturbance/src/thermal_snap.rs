@@ -6,10 +6,14 @@
 //! the schedule does not depend on floating-point time accumulation). Occurrences before the
 //! start time are skipped. For each flutter mode with snap gain g:
 //!
-//! - impulse of magnitude M (m/s): the modal velocity jumps, `q̇ += g·M` (a modal impulse per
-//!   unit modal mass);
-//! - step of magnitude M (m): the modal equilibrium shifts, `u += g·M` (the array's static
-//!   thermal deformation changes; the mode rings about the new shape).
+//! - impulse (kind 0) of velocity jump M (`thermal_snap_k_magnitude`, m/s): the modal velocity
+//!   jumps, `q̇ += g·M` (a modal impulse per unit modal mass);
+//! - step (kind 1) of shift S (`thermal_snap_k_shift`, m): the modal equilibrium shifts,
+//!   `u += g·S` (the array's static thermal deformation changes; the mode rings about the new
+//!   shape).
+//!
+//! Each event reads only the parameter of its kind (one unit per parameter); the other is
+//! ignored.
 
 use crate::params::{DisturbanceParams, MAX_SNAP_EVENTS};
 
@@ -32,7 +36,8 @@ pub struct SnapEvent {
     pub time: f64,
     /// Kind.
     pub kind: SnapKind,
-    /// Magnitude (m/s or m).
+    /// The parameter of the event's kind: velocity jump (m/s) of an impulse, equilibrium shift
+    /// (m) of a step.
     pub magnitude: f64,
     /// Whether the event takes part at all (enabled and magnitude ≠ 0).
     pub active: bool,
@@ -69,15 +74,16 @@ impl ThermalSnap {
         }; MAX_SNAP_EVENTS];
         for (e, ev) in events.iter_mut().enumerate() {
             let q = &p.thermal_snap[e];
+            let (kind, magnitude) = if q.kind == 1 {
+                (SnapKind::Step, q.shift)
+            } else {
+                (SnapKind::Impulse, q.magnitude)
+            };
             *ev = SnapEvent {
                 time: q.time,
-                kind: if q.kind == 1 {
-                    SnapKind::Step
-                } else {
-                    SnapKind::Impulse
-                },
-                magnitude: q.magnitude,
-                active: p.thermal_snap_enabled && q.magnitude != 0.0,
+                kind,
+                magnitude,
+                active: p.thermal_snap_enabled && magnitude != 0.0,
             };
         }
         Self {
@@ -155,6 +161,7 @@ impl ThermalSnap {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::params::SnapEventParams;
 
     #[test]
     fn events_land_on_the_right_samples() {
@@ -183,5 +190,53 @@ mod tests {
         let st = snap.initial_state();
         assert_eq!(st.next_occurrence[0], 2); // 1.2 s
         assert_eq!(st.next_sample[0], 450);
+    }
+
+    #[test]
+    fn each_kind_reads_its_own_parameter() {
+        let mut p = DisturbanceParams {
+            thermal_snap_enabled: true,
+            sample_period: 1e-3,
+            ..DisturbanceParams::default()
+        };
+        // Impulse: the velocity jump in m/s; its shift is ignored.
+        p.thermal_snap[0] = SnapEventParams {
+            time: 0.1,
+            kind: 0,
+            magnitude: 2e-3,
+            shift: 7.0,
+        };
+        // Step: the equilibrium shift in m; its velocity jump is ignored.
+        p.thermal_snap[1] = SnapEventParams {
+            time: 0.2,
+            kind: 1,
+            magnitude: 9.0,
+            shift: 5e-4,
+        };
+        // A step with no shift is off even though it has a velocity jump.
+        p.thermal_snap[2] = SnapEventParams {
+            time: 0.3,
+            kind: 1,
+            magnitude: 1.0,
+            shift: 0.0,
+        };
+        // An impulse with no velocity jump is off even though it has a shift.
+        p.thermal_snap[3] = SnapEventParams {
+            time: 0.4,
+            kind: 0,
+            magnitude: 0.0,
+            shift: 1.0,
+        };
+        let snap = ThermalSnap::new(&p, 0.0);
+        assert!(!snap.events[2].active && !snap.events[3].active);
+        let mut st = snap.initial_state();
+        let mut fired = vec![];
+        for k in 0..=500u64 {
+            snap.fire(&mut st, k, |kind, m| fired.push((k, kind, m)));
+        }
+        assert_eq!(
+            fired,
+            vec![(100, SnapKind::Impulse, 2e-3), (200, SnapKind::Step, 5e-4)]
+        );
     }
 }

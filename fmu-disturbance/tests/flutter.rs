@@ -99,7 +99,8 @@ fn step_snap_moves_the_equilibrium() {
     p.thermal_snap_enabled = true;
     p.thermal_snap[0].time = 0.5;
     p.thermal_snap[0].kind = 1;
-    p.thermal_snap[0].magnitude = 1e-3; // m
+    p.thermal_snap[0].shift = 1e-3; // m
+    p.thermal_snap[0].magnitude = 0.5; // an impulse's m/s: ignored by a step
     let mut d = Disturbance::new(&p, 0.0).unwrap();
     let run = run_samples(&mut d, 30_000);
     let q = modal_q(&run, &p, 0);

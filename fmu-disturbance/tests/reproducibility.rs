@@ -24,7 +24,7 @@ fn everything_on() -> DisturbanceParams {
     p.thermal_snap[0].time = 0.05;
     p.thermal_snap[1].time = 0.1;
     p.thermal_snap[1].kind = 1;
-    p.thermal_snap[1].magnitude = 1e-4;
+    p.thermal_snap[1].shift = 1e-4;
     p.flutter[1].amplitude = 1e-3;
     p.flutter[1].sustained = true;
     p

@@ -25,7 +25,7 @@ fn everything_on() -> DisturbanceParams {
     p.thermal_snap[0].time = 0.005;
     p.thermal_snap[1].time = 0.01;
     p.thermal_snap[1].kind = 1;
-    p.thermal_snap[1].magnitude = 1e-4;
+    p.thermal_snap[1].shift = 1e-4;
     p.flutter[1].amplitude = 1e-3;
     p.flutter[1].sustained = true;
     p
