@@ -339,6 +339,15 @@ impl Model for SpacecraftBus {
             .map_err(|e| ModelError::new(e.to_string()))
     }
 
+    /// RK4 substeps of at most `max_internal_step`: the layer bounds them per doStep.
+    fn internal_steps(&self, h: f64) -> Option<fmu_export::InternalSteps> {
+        Some(fmu_export::InternalSteps {
+            count: self.bus.substeps(h) as f64,
+            parameter: "max_internal_step",
+            length: self.bus.params().max_internal_step,
+        })
+    }
+
     fn save_state(&self, w: &mut StateWriter) {
         w.bytes(&state::to_bytes(self.bus.state()));
     }

@@ -1,0 +1,67 @@
+//! The library's description lives exactly as long as an instance does: built by the first
+//! instance, shared by the others, freed with the last (so unloading the library after the
+//! last fmiFreeInstance leaks nothing). Its own test binary: no other test holds instances.
+
+use fmu_oscillator::__FMU_SPEC;
+use std::ffi::{c_char, c_void, CString};
+
+extern "C" {
+    fn fmi3InstantiateCoSimulation(
+        n: *const c_char,
+        t: *const c_char,
+        r: *const c_char,
+        v: bool,
+        l: bool,
+        em: bool,
+        er: bool,
+        req: *const u32,
+        nreq: usize,
+        env: *mut c_void,
+        log: *const c_void,
+        iu: *mut c_void,
+    ) -> *mut c_void;
+    fn fmi3FreeInstance(c: *mut c_void);
+}
+
+fn instantiate(token: &CString) -> *mut c_void {
+    unsafe {
+        fmi3InstantiateCoSimulation(
+            c"i".as_ptr(),
+            token.as_ptr(),
+            std::ptr::null(),
+            false,
+            false,
+            false,
+            false,
+            std::ptr::null(),
+            0,
+            std::ptr::null_mut(),
+            std::ptr::null(),
+            std::ptr::null_mut(),
+        )
+    }
+}
+
+#[test]
+fn the_description_is_freed_with_the_last_instance() {
+    assert_eq!(__FMU_SPEC.users(), 0, "no instance, no description");
+    let token = CString::new(__FMU_SPEC.acquire().description.token.clone()).unwrap();
+    assert_eq!(__FMU_SPEC.users(), 0, "the reference above is dropped");
+    let a = instantiate(&token);
+    let b = instantiate(&token);
+    assert!(!a.is_null() && !b.is_null());
+    assert_eq!(__FMU_SPEC.users(), 2);
+    unsafe { fmi3FreeInstance(a) };
+    assert_eq!(__FMU_SPEC.users(), 1);
+    // A refused instantiation (wrong token) holds nothing either.
+    assert!(instantiate(&CString::new("{wrong}").unwrap()).is_null());
+    assert_eq!(__FMU_SPEC.users(), 1);
+    unsafe { fmi3FreeInstance(b) };
+    assert_eq!(__FMU_SPEC.users(), 0, "freed with the last instance");
+    // And built again for the next one, with the same token.
+    let c = instantiate(&token);
+    assert!(!c.is_null());
+    assert_eq!(__FMU_SPEC.users(), 1);
+    unsafe { fmi3FreeInstance(c) };
+    assert_eq!(__FMU_SPEC.users(), 0);
+}
