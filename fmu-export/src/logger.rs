@@ -162,7 +162,14 @@ mod tests {
         assert!(l.warn_once("a", || "first".into()));
         assert!(!l.warn_once("a", || panic!("formatted a second time")));
         assert!(l.warn_once("b", || "other".into()));
-        let got: Vec<_> = l.collected.iter().map(|(s, _, m)| (*s, m.as_str())).collect();
-        assert_eq!(got, [(Status::Warning, "first"), (Status::Warning, "other")]);
+        let got: Vec<_> = l
+            .collected
+            .iter()
+            .map(|(s, _, m)| (*s, m.as_str()))
+            .collect();
+        assert_eq!(
+            got,
+            [(Status::Warning, "first"), (Status::Warning, "other")]
+        );
     }
 }

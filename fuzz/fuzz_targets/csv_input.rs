@@ -13,7 +13,16 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let mut cursor = 0;
-    for t in [f64::NEG_INFINITY, -1.0, 0.0, 0.5, 1.0, 1e300, f64::INFINITY, f64::NAN] {
+    for t in [
+        f64::NEG_INFINITY,
+        -1.0,
+        0.0,
+        0.5,
+        1.0,
+        1e300,
+        f64::INFINITY,
+        f64::NAN,
+    ] {
         table.seek(t, &mut cursor);
         for col in 0..table.columns.len() {
             let _ = table.value(col, t, cursor, true);

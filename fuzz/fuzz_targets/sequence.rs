@@ -35,10 +35,24 @@ struct Fmi2Callbacks {
 }
 
 extern "C" {
-    fn fmi2Instantiate(n: *const c_char, t: c_int, g: *const c_char, r: *const c_char,
-                       f: *const Fmi2Callbacks, v: c_int, l: c_int) -> *mut c_void;
+    fn fmi2Instantiate(
+        n: *const c_char,
+        t: c_int,
+        g: *const c_char,
+        r: *const c_char,
+        f: *const Fmi2Callbacks,
+        v: c_int,
+        l: c_int,
+    ) -> *mut c_void;
     fn fmi2FreeInstance(c: *mut c_void);
-    fn fmi2SetupExperiment(c: *mut c_void, td: c_int, tol: f64, t0: f64, sd: c_int, t1: f64) -> c_int;
+    fn fmi2SetupExperiment(
+        c: *mut c_void,
+        td: c_int,
+        tol: f64,
+        t0: f64,
+        sd: c_int,
+        t1: f64,
+    ) -> c_int;
     fn fmi2EnterInitializationMode(c: *mut c_void) -> c_int;
     fn fmi2ExitInitializationMode(c: *mut c_void) -> c_int;
     fn fmi2Terminate(c: *mut c_void) -> c_int;
@@ -52,19 +66,53 @@ extern "C" {
     fn fmi2FreeFMUstate(c: *mut c_void, s: *mut *mut c_void) -> c_int;
     fn fmi2SerializedFMUstateSize(c: *mut c_void, s: *mut c_void, n: *mut usize) -> c_int;
     fn fmi2SerializeFMUstate(c: *mut c_void, s: *mut c_void, b: *mut c_char, n: usize) -> c_int;
-    fn fmi2DeSerializeFMUstate(c: *mut c_void, b: *const c_char, n: usize, s: *mut *mut c_void) -> c_int;
-    fn fmi2SetDebugLogging(c: *mut c_void, on: c_int, n: usize, cats: *const *const c_char) -> c_int;
+    fn fmi2DeSerializeFMUstate(
+        c: *mut c_void,
+        b: *const c_char,
+        n: usize,
+        s: *mut *mut c_void,
+    ) -> c_int;
+    fn fmi2SetDebugLogging(
+        c: *mut c_void,
+        on: c_int,
+        n: usize,
+        cats: *const *const c_char,
+    ) -> c_int;
     fn fmi2GetRealStatus(c: *mut c_void, k: c_int, v: *mut f64) -> c_int;
-    fn fmi3InstantiateCoSimulation(n: *const c_char, t: *const c_char, r: *const c_char, v: bool,
-                                   l: bool, em: bool, er: bool, req: *const u32, nreq: usize,
-                                   env: *mut c_void,
-                                   log: unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char),
-                                   iu: *mut c_void) -> *mut c_void;
+    fn fmi3InstantiateCoSimulation(
+        n: *const c_char,
+        t: *const c_char,
+        r: *const c_char,
+        v: bool,
+        l: bool,
+        em: bool,
+        er: bool,
+        req: *const u32,
+        nreq: usize,
+        env: *mut c_void,
+        log: unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char),
+        iu: *mut c_void,
+    ) -> *mut c_void;
     fn fmi3FreeInstance(c: *mut c_void);
-    fn fmi3EnterInitializationMode(c: *mut c_void, td: bool, tol: f64, t0: f64, sd: bool, t1: f64) -> c_int;
+    fn fmi3EnterInitializationMode(
+        c: *mut c_void,
+        td: bool,
+        tol: f64,
+        t0: f64,
+        sd: bool,
+        t1: f64,
+    ) -> c_int;
     fn fmi3ExitInitializationMode(c: *mut c_void) -> c_int;
-    fn fmi3DoStep(c: *mut c_void, t: f64, h: f64, nsp: bool, e: *mut bool, te: *mut bool,
-                  er: *mut bool, l: *mut f64) -> c_int;
+    fn fmi3DoStep(
+        c: *mut c_void,
+        t: f64,
+        h: f64,
+        nsp: bool,
+        e: *mut bool,
+        te: *mut bool,
+        er: *mut bool,
+        l: *mut f64,
+    ) -> c_int;
     fn fmi3GetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *mut f64, nv: usize) -> c_int;
     fn fmi3SetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *const f64, nv: usize) -> c_int;
     fn fmi3GetNumberOfVariableDependencies(c: *mut c_void, vr: u32, n: *mut usize) -> c_int;
@@ -72,7 +120,10 @@ extern "C" {
 
 fn check_message(msg: &CStr) {
     let m = msg.to_string_lossy();
-    assert!(!m.contains("caught panic"), "a panic reached the layer's guard: {m}");
+    assert!(
+        !m.contains("caught panic"),
+        "a panic reached the layer's guard: {m}"
+    );
 }
 
 unsafe extern "C" fn log2(
@@ -134,14 +185,39 @@ unsafe fn run(inp: &mut Input, three: bool) {
     };
     let new = || {
         if three {
-            fmi3InstantiateCoSimulation(c"f".as_ptr(), token.as_ptr(), std::ptr::null(), false,
-                                        true, false, false, std::ptr::null(), 0,
-                                        std::ptr::null_mut(), log3, std::ptr::null_mut())
+            fmi3InstantiateCoSimulation(
+                c"f".as_ptr(),
+                token.as_ptr(),
+                std::ptr::null(),
+                false,
+                true,
+                false,
+                false,
+                std::ptr::null(),
+                0,
+                std::ptr::null_mut(),
+                log3,
+                std::ptr::null_mut(),
+            )
         } else {
-            fmi2Instantiate(c"f".as_ptr(), 1, token.as_ptr(), std::ptr::null(), &cb, 0, 1)
+            fmi2Instantiate(
+                c"f".as_ptr(),
+                1,
+                token.as_ptr(),
+                std::ptr::null(),
+                &cb,
+                0,
+                1,
+            )
         }
     };
-    let free = |c: *mut c_void| if three { fmi3FreeInstance(c) } else { fmi2FreeInstance(c) };
+    let free = |c: *mut c_void| {
+        if three {
+            fmi3FreeInstance(c)
+        } else {
+            fmi2FreeInstance(c)
+        }
+    };
     let mut c = new();
     assert!(!c.is_null());
     let mut states: Vec<*mut c_void> = Vec::new();
@@ -161,10 +237,16 @@ unsafe fn run(inp: &mut Input, three: bool) {
                 }
             }
             1 => {
-                if three { fmi3ExitInitializationMode(c) } else { fmi2ExitInitializationMode(c) };
+                if three {
+                    fmi3ExitInitializationMode(c)
+                } else {
+                    fmi2ExitInitializationMode(c)
+                };
             }
             2 | 3 => {
-                let t = if op & 32 != 0 { inp.f64() } else {
+                let t = if op & 32 != 0 {
+                    inp.f64()
+                } else {
                     let mut last = 0.0;
                     fmi2GetRealStatus(c, 2, &mut last);
                     last
@@ -179,12 +261,20 @@ unsafe fn run(inp: &mut Input, three: bool) {
             }
             4 => {
                 let x = [inp.f64()];
-                if three { fmi3SetFloat64(c, vr.as_ptr(), 1, x.as_ptr(), 1) } else { fmi2SetReal(c, vr.as_ptr(), 1, x.as_ptr()) };
+                if three {
+                    fmi3SetFloat64(c, vr.as_ptr(), 1, x.as_ptr(), 1)
+                } else {
+                    fmi2SetReal(c, vr.as_ptr(), 1, x.as_ptr())
+                };
             }
             5 => {
                 let n = usize::from(inp.byte().unwrap_or(0) % 8);
                 let vrs: Vec<u32> = (0..n).map(|_| u32::from(inp.byte().unwrap_or(0))).collect();
-                if three { fmi3GetFloat64(c, vrs.as_ptr(), n, vals.as_mut_ptr(), n) } else { fmi2GetReal(c, vrs.as_ptr(), n, vals.as_mut_ptr()) };
+                if three {
+                    fmi3GetFloat64(c, vrs.as_ptr(), n, vals.as_mut_ptr(), n)
+                } else {
+                    fmi2GetReal(c, vrs.as_ptr(), n, vals.as_mut_ptr())
+                };
             }
             6 => {
                 let mut b = [0 as c_int; 1];
@@ -223,13 +313,21 @@ unsafe fn run(inp: &mut Input, three: bool) {
                 }
             }
             11 => {
-                if three { fmu_plant_terminate3(c) } else { fmi2Terminate(c) };
+                if three {
+                    fmu_plant_terminate3(c)
+                } else {
+                    fmi2Terminate(c)
+                };
             }
             12 => {
                 fmi2Reset(c);
             }
             13 => {
-                let cats = [c"logEvents".as_ptr(), c"logCalls".as_ptr(), c"nonsense".as_ptr()];
+                let cats = [
+                    c"logEvents".as_ptr(),
+                    c"logCalls".as_ptr(),
+                    c"nonsense".as_ptr(),
+                ];
                 let n = usize::from(vr[0] as u8 % 4);
                 fmi2SetDebugLogging(c, 1, n, cats.as_ptr());
             }

@@ -13,7 +13,8 @@ use fmu_export::{Instance, Logger, Model, SpecCell};
 /// A stepped instance in Step Mode and its serialized state.
 fn stepped<M: Model>(cell: &'static SpecCell<M>) -> (Instance<M>, Vec<u8>) {
     let mut i = Instance::new(cell.acquire(), Logger::collecting(), FmiVersion::Fmi2);
-    i.enter_initialization(0.0, None).expect("enter initialization");
+    i.enter_initialization(0.0, None)
+        .expect("enter initialization");
     i.exit_initialization().expect("exit initialization");
     let h = i.spec.info.default_step_size;
     i.do_step(0.0, h).expect("first step");

@@ -110,7 +110,10 @@ fn a_failing_step_stops_the_run_with_the_rows_so_far_and_a_precise_message() {
             for word in ["Faulty", fname(v), "t = 0.5 s", status_name(status)] {
                 assert!(err.contains(word), "{case}: '{word}' missing from: {err}");
             }
-            assert!(err.contains("injected fault"), "{case}: FMU's message missing: {err}");
+            assert!(
+                err.contains("injected fault"),
+                "{case}: FMU's message missing: {err}"
+            );
             // The rows up to the last completed step (t = 0.5) are in the file.
             let (h, rows) = read_csv(&csv);
             let time = common::column(&h, &rows, "time");
@@ -135,10 +138,16 @@ fn error_control_retries_a_discarded_step_at_smaller_steps() {
         };
         let fmu = fault_fmu(&dir, v, "Faulty", fault);
         let (ok, err, csv) = run(&dir, &fmu, 0.1, &["--error-control", "1e-3"]);
-        assert!(ok, "{v:?}: error control should get past the discarded steps: {err}");
+        assert!(
+            ok,
+            "{v:?}: error control should get past the discarded steps: {err}"
+        );
         let (h, rows) = read_csv(&csv);
         let time = common::column(&h, &rows, "time");
-        assert!((time.last().unwrap() - 1.0).abs() < 1e-12, "{v:?}: {time:?}");
+        assert!(
+            (time.last().unwrap() - 1.0).abs() < 1e-12,
+            "{v:?}: {time:?}"
+        );
         // Without error control the same FMU stops the run at the first long step after 0.5.
         let (ok, err, _) = run(&dir, &fmu, 0.1, &[]);
         assert!(!ok && err.contains("Discard"), "{v:?}: {err}");
