@@ -563,97 +563,130 @@ fn label(p: &CentringParams) -> String {
     )
 }
 
-/// Appends the centring section to the report (`md`) and writes `centring_transmissibility.csv`
-/// into `out`.
-pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
-    let fs = grid();
-    let paper = CentredModel::new(ladrc_params(CentringParams::default()))?;
-    let t0: Vec<f64> = fs.iter().map(|f| paper.transmissibility(*f)).collect();
-    let rows: Vec<TradeRow> = crate::parallel::map(&designs(), |d| {
+/// The trade-off table: every design of [`designs`] against the paper's curve `t0` on `fs`.
+fn trade_rows(fs: &[f64], t0: &[f64]) -> Result<Vec<TradeRow>, String> {
+    crate::parallel::map(&designs(), |d| {
         let m = CentredModel::new(ladrc_params(*d))?;
         let curve: Vec<f64> = fs.iter().map(|f| m.transmissibility(*f)).collect();
-        Ok::<_, String>((
-            TradeRow {
-                params: *d,
-                stroke: d.steady_stroke(MICRO_G),
-                f_1db: f_1db(&fs, &curve, &t0),
-                t_01: m.transmissibility(0.1),
-                t_1: m.transmissibility(1.0),
-            },
-            curve,
-        ))
-    })
-    .into_iter()
-    .collect::<Result<Vec<_>, _>>()?
-    .into_iter()
-    .map(|(row, curve)| {
-        let _ = curve;
-        row
-    })
-    .collect();
-    // Curves of the two bandwidths of the brief (order 2 and 3, ζ = 1) beside the paper's.
-    let shown: Vec<CentringParams> = designs()
-        .into_iter()
-        .filter(|d| {
-            d.damping == 1.0 && (d.bandwidth - 2.0 * std::f64::consts::PI * 0.01).abs() < 1e-9
-                || d.damping == 1.0
-                    && (d.bandwidth - 2.0 * std::f64::consts::PI * 0.001).abs() < 1e-9
+        Ok::<_, String>(TradeRow {
+            params: *d,
+            stroke: d.steady_stroke(MICRO_G),
+            f_1db: f_1db(fs, &curve, t0),
+            t_01: m.transmissibility(0.1),
+            t_1: m.transmissibility(1.0),
         })
-        .collect();
-    let curves: Vec<Vec<f64>> = crate::parallel::map(&shown, |d| {
-        CentredModel::new(ladrc_params(*d))
-            .map(|m| fs.iter().map(|f| m.transmissibility(*f)).collect())
     })
     .into_iter()
-    .collect::<Result<_, _>>()?;
-    let mut csv = String::from("f_hz,paper");
-    for d in &shown {
-        let _ = write!(
-            csv,
-            ",order{}_fn{}",
-            d.order,
-            d.bandwidth / (2.0 * std::f64::consts::PI)
-        );
+    .collect()
+}
+
+/// The exact transmissibility curves the section shows: the paper's and the designs of
+/// ω_n/2π = 0.001 and 0.01 Hz (order 2 and 3, ζ = 1), on the [`grid`].
+struct ShownCurves {
+    /// Frequencies, Hz.
+    fs: Vec<f64>,
+    /// |T| of the paper's controller (no centring).
+    paper: Vec<f64>,
+    /// The centred designs shown.
+    shown: Vec<CentringParams>,
+    /// |T| of each shown design.
+    centred: Vec<Vec<f64>>,
+}
+
+impl ShownCurves {
+    /// The shown designs' curves beside the paper's (`paper`, on `fs`).
+    fn new(fs: Vec<f64>, paper: Vec<f64>) -> Result<Self, String> {
+        let shown: Vec<CentringParams> = designs()
+            .into_iter()
+            .filter(|d| {
+                d.damping == 1.0
+                    && [0.01, 0.001]
+                        .iter()
+                        .any(|f| (d.bandwidth - 2.0 * std::f64::consts::PI * f).abs() < 1e-9)
+            })
+            .collect();
+        let centred: Vec<Vec<f64>> = crate::parallel::map(&shown, |d| {
+            CentredModel::new(ladrc_params(*d))
+                .map(|m| fs.iter().map(|f| m.transmissibility(*f)).collect())
+        })
+        .into_iter()
+        .collect::<Result<_, _>>()?;
+        Ok(Self {
+            fs,
+            paper,
+            shown,
+            centred,
+        })
     }
-    csv.push('\n');
-    for (k, f) in fs.iter().enumerate() {
-        let _ = write!(csv, "{f:.6e},{:.6e}", t0[k]);
-        for cv in &curves {
-            let _ = write!(csv, ",{:.6e}", cv[k]);
+
+    /// Writes `centring_transmissibility.csv` and `.svg` into `out`.
+    fn write_files(&self, out: &Path) -> Result<(), String> {
+        let mut csv = String::from("f_hz,paper");
+        for d in &self.shown {
+            let _ = write!(
+                csv,
+                ",order{}_fn{}",
+                d.order,
+                d.bandwidth / (2.0 * std::f64::consts::PI)
+            );
         }
         csv.push('\n');
+        for (k, f) in self.fs.iter().enumerate() {
+            let _ = write!(csv, "{f:.6e},{:.6e}", self.paper[k]);
+            for cv in &self.centred {
+                let _ = write!(csv, ",{:.6e}", cv[k]);
+            }
+            csv.push('\n');
+        }
+        std::fs::write(out.join("centring_transmissibility.csv"), csv)
+            .map_err(|e| e.to_string())?;
+        let mut named: Vec<(String, &[f64])> =
+            vec![("paper (no centring)".into(), &self.paper[..])];
+        for (d, cv) in self.shown.iter().zip(&self.centred) {
+            named.push((label(d), &cv[..]));
+        }
+        std::fs::write(
+            out.join("centring_transmissibility.svg"),
+            svg(&self.fs, &named),
+        )
+        .map_err(|e| e.to_string())
     }
-    std::fs::write(out.join("centring_transmissibility.csv"), csv).map_err(|e| e.to_string())?;
-    let mut named: Vec<(String, &[f64])> = vec![("paper (no centring)".into(), &t0[..])];
-    for (d, cv) in shown.iter().zip(&curves) {
-        named.push((label(d), &cv[..]));
-    }
-    std::fs::write(out.join("centring_transmissibility.svg"), svg(&fs, &named))
-        .map_err(|e| e.to_string())?;
 
+    /// The markdown table of the curves at a few decades.
+    fn write_table(&self, md: &mut String) {
+        let _ = write!(md, "| f (Hz) | paper |");
+        for d in &self.shown {
+            let _ = write!(md, " {} |", label(d));
+        }
+        let _ = write!(md, "\n|---|---|");
+        for _ in &self.shown {
+            let _ = write!(md, "---|");
+        }
+        md.push('\n');
+        for fsel in [0.001, 0.01, 0.1, 1.0, 10.0, 100.0] {
+            let k = self
+                .fs
+                .iter()
+                .position(|f| *f >= fsel * (1.0 - 1e-9))
+                .unwrap_or(0);
+            let _ = write!(md, "| {fsel} | {:.3e} |", self.paper[k]);
+            for cv in &self.centred {
+                let _ = write!(md, " {:.3e} |", cv[k]);
+            }
+            md.push('\n');
+        }
+    }
+}
+
+/// The section's heading and the description of the centring loop and its exact curve.
+fn write_intro(md: &mut String) {
     let _ = writeln!(md, "\n## Stroke centring under quasi-steady acceleration\n");
     let _ = writeln!(md, "The paper's LADRC holds the payload at an inertial pose, so a quasi-steady bus acceleration (drag, thrust) uses up the ±10 mm stroke in about 45 s at 1 µg. `centring_bandwidth` ω_n (LadrcController, PdController) adds a low-bandwidth loop on the **leg lengths** (`leg_length_1…6`: what the isolator measures itself, no spacecraft data bus): b̂ = y − H_p⁻ᵀ(L − L0) is the inertial pose that puts the legs at nominal length, and the reference becomes r + F(s)·b̂ with its rate fed forward (complementary filter: the payload follows the base below ω_n). Order 2: 1 − F = s²/(s² + 2ζω_n s + ω_n²), steady stroke a/ω_n², leakage ≈ 2ζω_n/ω. Order 3: 1 − F = s²(s + (2ζ+1)ω_n)/((s + ω_n)(s² + 2ζω_n s + ω_n²)), stroke (2ζ+1)a/ω_n², leakage ≈ (2ζ+1)ω_n²/ω². F is discretised exactly for a piecewise-linear input (triangle hold); ω_n = 0 is the paper's controller bit for bit.\n");
     let _ = writeln!(md, "**Exact sampled-data x→x transmissibility** (the loop of the exact section with the leg-length measurement; the controller identified from the controller's own code, second-order base hold as in the FMUs; curves in `centring_transmissibility.csv`):\n\n![centred transmissibility](centring_transmissibility.svg)\n");
-    let _ = write!(md, "| f (Hz) | paper |");
-    for d in &shown {
-        let _ = write!(md, " {} |", label(d));
-    }
-    let _ = write!(md, "\n|---|---|");
-    for _ in &shown {
-        let _ = write!(md, "---|");
-    }
-    md.push('\n');
-    for fsel in [0.001, 0.01, 0.1, 1.0, 10.0, 100.0] {
-        let k = fs
-            .iter()
-            .position(|f| *f >= fsel * (1.0 - 1e-9))
-            .unwrap_or(0);
-        let _ = write!(md, "| {fsel} | {:.3e} |", t0[k]);
-        for cv in &curves {
-            let _ = write!(md, " {:.3e} |", cv[k]);
-        }
-        md.push('\n');
-    }
+}
+
+/// The trade-off table of the designs, with the paper's controller on top.
+fn write_trade_table(md: &mut String, paper: &CentredModel, rows: &[TradeRow]) {
     let _ = writeln!(md, "\n**Trade-off** (steady stroke under 1 µg from the filter, the rest from the exact loop; f_1dB: the frequency above which the centred curve stays within 1 dB of the paper's, on a 40-per-decade grid):\n");
     let _ = writeln!(md, "| order | ζ | ω_n/2π (Hz) | steady stroke at 1 µg (mm) | f_1dB (Hz) | T(0.1 Hz) | T(1 Hz) |\n|---|---|---|---|---|---|---|");
     let _ = writeln!(
@@ -662,7 +695,7 @@ pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
         paper.transmissibility(0.1),
         paper.transmissibility(1.0)
     );
-    for r in &rows {
+    for r in rows {
         let _ = writeln!(
             md,
             "| {} | {} | {} | {:.3} | {:.3} | {:.3e} | {:.3e} |",
@@ -675,7 +708,11 @@ pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
             r.t_1
         );
     }
-    // Time responses.
+}
+
+/// The quasi-steady time responses (paper's controller and [`CHOSEN`]) and their table; the
+/// runs are returned for `centring_bands.csv`.
+fn time_responses(md: &mut String, quick: bool) -> Result<Vec<QuasiSteadyRun>, String> {
     let (dur, log2) = if quick { (120.0, 20) } else { (600.0, 22) };
     let runs: Vec<QuasiSteadyRun> =
         crate::parallel::map(&[CentringParams::default(), CHOSEN], |c| {
@@ -698,7 +735,12 @@ pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
             ["x", "y", "z"][r.worst_iss.2]
         );
     }
-    // The exact centred curve checked on the FMUs.
+    Ok(runs)
+}
+
+/// The exact centred curve checked on the FMUs (a swept sine of [`CHOSEN`]); a note instead if
+/// the FMUs cannot be run.
+fn write_fmu_check(md: &mut String) {
     let dir = crate::fmu_loop::default_fmu_dir(2);
     match crate::centring_fmu::swept_sine(&dir, CHOSEN, &[60.0, 120.0, 300.0]) {
         Ok(pts) => {
@@ -721,7 +763,10 @@ pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
             );
         }
     }
-    // The report's scenarios with the chosen centring.
+}
+
+/// The report's scenarios (broadband, wheel) with [`CHOSEN`] beside the paper's controller.
+fn write_scenarios(md: &mut String, quick: bool) -> Result<(), String> {
     let log2s = if quick { 17 } else { 20 };
     let case = Case::new(Platform::Maglev, Control::PAPER_LADRC);
     let settle = scenarios::settle_time(&case)?;
@@ -753,8 +798,25 @@ pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
             s.peak_stroke * 1e6
         );
     }
-    bands_csv(out, &runs)?;
     Ok(())
+}
+
+/// Appends the centring section to the report (`md`) and writes `centring_transmissibility.csv`
+/// / `.svg` and `centring_bands.csv` into `out`.
+pub fn section(md: &mut String, out: &Path, quick: bool) -> Result<(), String> {
+    let fs = grid();
+    let paper = CentredModel::new(ladrc_params(CentringParams::default()))?;
+    let t0: Vec<f64> = fs.iter().map(|f| paper.transmissibility(*f)).collect();
+    let rows = trade_rows(&fs, &t0)?;
+    let curves = ShownCurves::new(fs, t0)?;
+    curves.write_files(out)?;
+    write_intro(md);
+    curves.write_table(md);
+    write_trade_table(md, &paper, &rows);
+    let runs = time_responses(md, quick)?;
+    write_fmu_check(md);
+    write_scenarios(md, quick)?;
+    bands_csv(out, &runs)
 }
 
 #[cfg(test)]
