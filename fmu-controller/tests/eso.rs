@@ -376,4 +376,3 @@ fn zero_order_hold_variant_is_first_order_accurate() {
     );
     assert!(worst[1] > 10.0 * worst[0]);
 }
-

@@ -23,8 +23,8 @@ pub mod info;
 pub mod input;
 pub mod master;
 pub mod output;
-pub mod python;
 pub mod pack;
+pub mod python;
 pub mod ssp;
 mod xml;
 

@@ -98,7 +98,14 @@ impl<W: Write> CsvWriter<W> {
     fn real(&mut self, x: f64) {
         // Exact zeros are common in results (unused channels, inputs off) and cheap to spot.
         if x == 0.0 {
-            put(&mut self.buf, if x.is_sign_negative() { b"-0.0" } else { b"0.0" });
+            put(
+                &mut self.buf,
+                if x.is_sign_negative() {
+                    b"-0.0"
+                } else {
+                    b"0.0"
+                },
+            );
         } else if x.is_finite() {
             put(&mut self.buf, self.float.format_finite(x).as_bytes());
         } else {
