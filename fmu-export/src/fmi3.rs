@@ -1102,12 +1102,12 @@ macro_rules! export_fmi3 {
             #[no_mangle]
             pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
                 c: *mut c_void,
-                _a: *mut bool,
-                _b: *mut bool,
-                _c: *mut bool,
-                _d: *mut bool,
-                _e: *mut bool,
-                _f: *mut f64,
+                _discrete_states_need_update: *mut bool,
+                _terminate_simulation: *mut bool,
+                _nominals_changed: *mut bool,
+                _values_changed: *mut bool,
+                _next_event_time_defined: *mut bool,
+                _next_event_time: *mut f64,
             ) -> c_int {
                 f::unsupported_call::<$M>(
                     c,

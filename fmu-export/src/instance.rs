@@ -2,6 +2,9 @@
 //! stepping and FMU-state snapshots. The `fmi2` and `fmi3` modules only translate C calls
 //! into these methods.
 
+// Checks are written `!(x >= lo)` on purpose: a NaN must fail them.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use crate::logger::{Logger, Status};
 use crate::model::{Model, MAX_INTERNAL_STEPS};
 use crate::spec::SpecRef;
@@ -285,9 +288,8 @@ impl<M: Model> Instance<M> {
                 tunable |= step && f.step_access == StepAccess::Tunable;
                 f.kind == kind
                     && allowed
-                    && num(*x).is_none_or(|v| {
-                        !(f.finite_only && !v.is_finite()) && v >= f.lo && v <= f.hi
-                    })
+                    && num(*x)
+                        .is_none_or(|v| (!f.finite_only || v.is_finite()) && v >= f.lo && v <= f.hi)
             });
             if !ok {
                 let e = self.entry(*vr, kind)?;
@@ -464,10 +466,8 @@ impl<M: Model> Instance<M> {
             ));
         }
         self.outputs_dirty = true;
-        if let Err(e) = self.refresh(&[], true) {
-            // Parameters are wrong: stay in initialization mode so the importer can fix them.
-            return Err(e);
-        }
+        // Wrong parameters: stay in initialization mode so the importer can fix them.
+        self.refresh(&[], true)?;
         self.mode = Mode::Step;
         Ok(Status::Ok)
     }

@@ -56,8 +56,8 @@ pub struct CentredFmuLoop {
 impl CentredFmuLoop {
     /// Loads `StewartPlatform.fmu` and `LadrcController.fmu` from `dir`.
     pub fn new(dir: &Path, centring: CentringParams) -> Result<Self, String> {
-        let plant = Fmu::load(&dir.join("StewartPlatform.fmu")).map_err(|e| e.to_string())?;
-        let ctrl = Fmu::load(&dir.join("LadrcController.fmu")).map_err(|e| e.to_string())?;
+        let plant = Fmu::load(dir.join("StewartPlatform.fmu")).map_err(|e| e.to_string())?;
+        let ctrl = Fmu::load(dir.join("LadrcController.fmu")).map_err(|e| e.to_string())?;
         let mut base = names("base_", &DOFS);
         base.extend(names("base_", &VELS));
         base.extend(names("base_", &ACCS));

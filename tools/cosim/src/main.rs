@@ -331,7 +331,7 @@ fn quick_wiring(
                 .filter_map(|p| p.split_once('='))
                 .filter(|(k, _)| k.trim() == key)
                 .map(|(_, v)| v.trim().to_string())
-                .last();
+                .next_back();
             let keeps = match set {
                 Some(x) => format!("{x} (--param)"),
                 None => v

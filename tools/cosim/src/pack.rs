@@ -159,7 +159,7 @@ pub fn with_connectors(
     if let Some(e) = units_edit(file, text, &root, &p, &mut units)? {
         edits.push(e);
     }
-    edits.sort_by(|a, b| b.0.cmp(&a.0));
+    edits.sort_by_key(|e| std::cmp::Reverse(e.0));
     let mut out = text.to_string();
     for (a, b, s) in edits {
         out.replace_range(a..b, &s);

@@ -24,7 +24,7 @@ fn stopped_by(signal: &str, code: i32) {
     let tmp = dir.join("tmp");
     std::fs::create_dir_all(&tmp).unwrap();
     let exe = target_dir().join("release").join("cosim");
-    let mut child = Command::new(&exe)
+    let child = Command::new(&exe)
         .env("TMPDIR", &tmp)
         .args(["run", "--fmu"])
         .arg(fmu_path("fmi3", "StewartPlatform"))

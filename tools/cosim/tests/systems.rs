@@ -210,7 +210,9 @@ fn algebraic_loop_is_reported_with_its_cycle() {
             "",
         );
         let sys = check(&d, &text).unwrap();
-        let e = sys.gauss_seidel().err().expect("must fail");
+        let Err(e) = sys.gauss_seidel() else {
+            panic!("must fail")
+        };
         let s = e.to_string();
         assert!(s.contains("SystemStructure.ssd: algebraic loop"), "{s}");
         assert!(
@@ -236,10 +238,9 @@ fn undeclared_dependencies_mean_feedthrough() {
     build(&d, &s);
     build(&d, &Spec::new(Model::Gain, FmiVersion::Fmi2, "Gain"));
     let sys = check(&d, &ssd(&[("i", "Integ.fmu"), ("g", "Gain.fmu")], LOOP, "")).unwrap();
-    let e = sys
-        .gauss_seidel()
-        .err()
-        .expect("a loop when i.y may depend on i.u");
+    let Err(e) = sys.gauss_seidel() else {
+        panic!("a loop when i.y may depend on i.u")
+    };
     assert!(e.to_string().contains("algebraic loop"), "{e}");
 }
 
@@ -316,11 +317,11 @@ fn component_at_its_own_step() {
     let (hd, rows) = run(&d, &text, &o);
     let y = column(&hd, &rows, "i.y");
     let mut x: f64 = 1.0;
-    for n in 0..=10 {
+    for (n, yn) in y.iter().enumerate().take(11) {
         if n % 2 == 0 && n > 0 {
             x *= 1.0 - 0.2;
         }
-        assert!((y[n] - x).abs() < 1e-15, "n {n}: {} vs {x}", y[n]);
+        assert!((yn - x).abs() < 1e-15, "n {n}: {yn} vs {x}");
     }
     assert_eq!(column(&hd, &rows, "i.count")[10], 5.0);
     assert_eq!(column(&hd, &rows, "g.count")[10], 10.0);
@@ -562,7 +563,13 @@ fn ssp_pack_is_deterministic_and_runs() {
     let mut o = opts(0.5, 0.1);
     o.record = vec!["i.y".into()];
     cosim::run_file(&a, &[], &o, &d.join("o1.csv")).unwrap();
-    cosim::run_file(&ssd_path, &[fmu_dir.clone()], &o, &d.join("o2.csv")).unwrap();
+    cosim::run_file(
+        &ssd_path,
+        std::slice::from_ref(&fmu_dir),
+        &o,
+        &d.join("o2.csv"),
+    )
+    .unwrap();
     let r1 = read_csv(&d.join("o1.csv"));
     let r2 = read_csv(&d.join("o2.csv"));
     assert_eq!(r1, r2);
