@@ -125,44 +125,79 @@ def _plant_connections(ssd_text: str):
                              r'startConnector="([^"]+)" endElement="plant"', ssd_text))
 
 
+def _set_names(text: str):
+    return re.findall(r'<ssv:ParameterSet [^>]*name="([^"]*)"', text)
+
+
+def _parameters(ssv_text: str) -> str:
+    """The <ssv:Parameters> block of a parameter set, verbatim."""
+    i = ssv_text.index("<ssv:Parameters>")
+    return ssv_text[i:ssv_text.index("</ssv:Parameters>", i)]
+
+
+PAPER_PLANT_SSV = ROOT / "examples" / "paper_ladrc_plant.ssv"
+
+
 @pytest.mark.parametrize("ssd", [RUST / "paper_leg_damper.ssd", PY / "paper_leg_damper_py.ssd"])
 def test_template_systems_leave_the_plant_untouched(ssd):
     paper, mine = PAPER.read_text(), ssd.read_text()
-    assert _component(mine, "plant") == _component(paper, "plant")
-    # the disturbance too, but for its inline set's name: one set name per system
+    system = re.search(r'<ssd:System name="([^"]+)"', mine).group(1)
+    assert system == ssd.stem
+    # the plant component as the paper's, but for the file of its parameter set: each system
+    # carries sets named after itself (Ecos applies a set only by name)
+    paper_binding = 'source="resources/paper_ladrc_plant.ssv"'
+    assert paper_binding in _component(paper, "plant")
+    assert _component(mine, "plant") == _component(paper, "plant").replace(
+        paper_binding, f'source="resources/{system}_plant.ssv"')
+    # that set holds the paper's plant values, byte for byte
+    plant_ssv = (ssd.parent / f"{system}_plant.ssv").read_text()
+    assert _parameters(plant_ssv) == _parameters(PAPER_PLANT_SSV.read_text())
+    # every set of the system is named after it: the plant's, the controller's, the inline ones
+    controller_ssv = (ssd.parent / f"{system}_controller.ssv").read_text()
+    assert f'source="resources/{system}_controller.ssv"' in _component(mine, "controller")
+    for text in (plant_ssv, controller_ssv, mine):
+        assert set(_set_names(text)) == {system}, _set_names(text)
+    # the disturbance too, but for its inline set's name
     unnamed = lambda t: re.sub(r'(<ssv:ParameterSet version="1.0" name=)"[^"]*"', r"\1", t)  # noqa: E731
     assert unnamed(_component(mine, "disturbance")) == unnamed(_component(paper, "disturbance"))
     assert _plant_connections(mine) == _plant_connections(paper)
-    assert 'source="resources/paper_ladrc_plant.ssv"' in _component(mine, "plant")
     assert re.search(r'DefaultExperiment startTime="0" stopTime="2"', mine)
 
 
 @pytest.fixture(scope="module")
 def packed(rust_fmus, py_fmu, cosim_exe, py_build):
-    """Each template system packed with several --fmu-dir and the .ssv search path."""
+    """Each template system packed with several --fmu-dir; its .ssv files are in its folder."""
     out = {}
     for v in ("fmi2", "fmi3"):
         out[("rust", v)] = py_build / f"paper_leg_damper_{v}.ssp"
         _run([cosim_exe, "pack", RUST / "paper_leg_damper.ssd", "--fmu-dir", paths.fmu_dir(v, ROOT),
-              "--resources", ROOT / "examples", "-o", out[("rust", v)]])
+              "-o", out[("rust", v)]])
     out[("py", "fmi2")] = py_build / "paper_leg_damper_py.ssp"
     _run([cosim_exe, "pack", PY / "paper_leg_damper_py.ssd", "--fmu-dir", paths.fmu_dir("fmi2", ROOT),
-          "--fmu-dir", py_fmu.parent, "--resources", ROOT / "examples", "-o", out[("py", "fmi2")]])
-    for p in out.values():
+          "--fmu-dir", py_fmu.parent, "-o", out[("py", "fmi2")]])
+    for (which, _), p in out.items():
+        folder, system = (RUST, "paper_leg_damper") if which == "rust" else (PY, "paper_leg_damper_py")
         with zipfile.ZipFile(p) as z:
-            # the plant's parameter set is the paper's file, byte for byte
-            assert z.read("resources/paper_ladrc_plant.ssv") == \
-                (ROOT / "examples" / "paper_ladrc_plant.ssv").read_bytes()
+            # the plant's parameter set is the system's own file, byte for byte, with the
+            # paper's plant values
+            plant = z.read(f"resources/{system}_plant.ssv")
+            assert plant == (folder / f"{system}_plant.ssv").read_bytes()
+            assert _parameters(plant.decode()) == _parameters(PAPER_PLANT_SSV.read_text())
+            assert "resources/paper_ladrc_plant.ssv" not in z.namelist()
     return out
 
 
 def test_pack_names_where_it_looked_for_a_missing_ssv(cosim_exe, tmp_path):
-    r = subprocess.run([str(cosim_exe), "pack", str(RUST / "paper_leg_damper.ssd"), "--fmu-dir",
+    # the .ssd copied away from its folder: its parameter sets are not beside it any more
+    ssd = tmp_path / "elsewhere" / "paper_leg_damper.ssd"
+    ssd.parent.mkdir()
+    ssd.write_bytes((RUST / "paper_leg_damper.ssd").read_bytes())
+    r = subprocess.run([str(cosim_exe), "pack", str(ssd), "--fmu-dir",
                         str(paths.fmu_dir("fmi3", ROOT)), "-o", str(tmp_path / "x.ssp")],
                        capture_output=True, text=True)
     assert r.returncode == 1
-    assert ("parameter source 'resources/paper_ladrc_plant.ssv' not found "
-            f"(looked in {RUST}; add a folder with --resources DIR)") in r.stderr, r.stderr
+    assert ("parameter source 'resources/paper_leg_damper_plant.ssv' not found "
+            f"(looked in {ssd.parent}; add a folder with --resources DIR)") in r.stderr, r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
 
 
