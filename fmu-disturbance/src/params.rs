@@ -110,7 +110,7 @@ pub struct FlutterModeParams {
     pub amplitude: f64,
     /// Self-sustained at `amplitude` (amplitude-regulated limit cycle) instead of decaying.
     pub sustained: bool,
-    /// Participation in the thermal snaps (multiplies every snap magnitude).
+    /// Participation in the thermal snaps (multiplies the velocity jump of every impulse and the shift of every step).
     pub snap_gain: f64,
 }
 
@@ -427,7 +427,7 @@ parameter_table! {
     Real "flutter_1_attach_z" [flutter[0].attach[2]] "m", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Point where flutter mode 1 acts on the bus, relative to the bus centre of mass, component z in O.";
     Real "flutter_1_amplitude" [flutter[0].amplitude] "m", 0.0, 0.0, f64::INFINITY, "Modal displacement amplitude of flutter mode 1 at the start (q = amplitude, q' = 0), and the limit-cycle amplitude if flutter_1_sustained.";
     Boolean "flutter_1_sustained" [flutter[0].sustained] "", 0.0, 0.0, 1.0, "Flutter mode 1 is self-sustained at flutter_1_amplitude (amplitude-regulated limit cycle) instead of decaying.";
-    Real "flutter_1_snap_gain" [flutter[0].snap_gain] "1", 1.0, f64::NEG_INFINITY, f64::INFINITY, "Participation of flutter mode 1 in the thermal snaps (multiplies every snap magnitude).";
+    Real "flutter_1_snap_gain" [flutter[0].snap_gain] "1", 1.0, f64::NEG_INFINITY, f64::INFINITY, "Participation of flutter mode 1 in the thermal snaps (multiplies the velocity jump of every impulse and the shift of every step).";
     Real "flutter_2_omega" [flutter[1].omega] "rad/s", 8.0, 1e-9, f64::INFINITY, "Undamped natural angular frequency of flutter mode 2.";
     Real "flutter_2_damping_ratio" [flutter[1].damping_ratio] "1", 0.005, 0.0, 0.99, "Damping ratio of flutter mode 2.";
     Real "flutter_2_modal_mass" [flutter[1].modal_mass] "kg", 8.0, 0.0, f64::INFINITY, "Effective modal mass of flutter mode 2: it pushes the bus with -m q'' along the direction (0: mode off).";
@@ -439,7 +439,7 @@ parameter_table! {
     Real "flutter_2_attach_z" [flutter[1].attach[2]] "m", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Point where flutter mode 2 acts on the bus, relative to the bus centre of mass, component z in O.";
     Real "flutter_2_amplitude" [flutter[1].amplitude] "m", 0.0, 0.0, f64::INFINITY, "Modal displacement amplitude of flutter mode 2 at the start (q = amplitude, q' = 0), and the limit-cycle amplitude if flutter_2_sustained.";
     Boolean "flutter_2_sustained" [flutter[1].sustained] "", 0.0, 0.0, 1.0, "Flutter mode 2 is self-sustained at flutter_2_amplitude (amplitude-regulated limit cycle) instead of decaying.";
-    Real "flutter_2_snap_gain" [flutter[1].snap_gain] "1", 1.0, f64::NEG_INFINITY, f64::INFINITY, "Participation of flutter mode 2 in the thermal snaps (multiplies every snap magnitude).";
+    Real "flutter_2_snap_gain" [flutter[1].snap_gain] "1", 1.0, f64::NEG_INFINITY, f64::INFINITY, "Participation of flutter mode 2 in the thermal snaps (multiplies the velocity jump of every impulse and the shift of every step).";
     Real "flutter_3_omega" [flutter[2].omega] "rad/s", 21.0, 1e-9, f64::INFINITY, "Undamped natural angular frequency of flutter mode 3.";
     Real "flutter_3_damping_ratio" [flutter[2].damping_ratio] "1", 0.01, 0.0, 0.99, "Damping ratio of flutter mode 3.";
     Real "flutter_3_modal_mass" [flutter[2].modal_mass] "kg", 3.0, 0.0, f64::INFINITY, "Effective modal mass of flutter mode 3: it pushes the bus with -m q'' along the direction (0: mode off).";
@@ -451,7 +451,7 @@ parameter_table! {
     Real "flutter_3_attach_z" [flutter[2].attach[2]] "m", 0.0, f64::NEG_INFINITY, f64::INFINITY, "Point where flutter mode 3 acts on the bus, relative to the bus centre of mass, component z in O.";
     Real "flutter_3_amplitude" [flutter[2].amplitude] "m", 0.0, 0.0, f64::INFINITY, "Modal displacement amplitude of flutter mode 3 at the start (q = amplitude, q' = 0), and the limit-cycle amplitude if flutter_3_sustained.";
     Boolean "flutter_3_sustained" [flutter[2].sustained] "", 0.0, 0.0, 1.0, "Flutter mode 3 is self-sustained at flutter_3_amplitude (amplitude-regulated limit cycle) instead of decaying.";
-    Real "flutter_3_snap_gain" [flutter[2].snap_gain] "1", 1.0, f64::NEG_INFINITY, f64::INFINITY, "Participation of flutter mode 3 in the thermal snaps (multiplies every snap magnitude).";
+    Real "flutter_3_snap_gain" [flutter[2].snap_gain] "1", 1.0, f64::NEG_INFINITY, f64::INFINITY, "Participation of flutter mode 3 in the thermal snaps (multiplies the velocity jump of every impulse and the shift of every step).";
     Boolean "thermal_snap_enabled" [thermal_snap_enabled] "", 0.0, 0.0, 1.0, "Switch: thermal snap events (excite the flutter modes).";
     Real "thermal_snap_period" [thermal_snap_period] "s", 0.0, 0.0, f64::INFINITY, "Repeat period of the snap events, e.g. the orbit period (0: each event once).";
     Real "thermal_snap_1_time" [thermal_snap[0].time] "s", 1.0, f64::NEG_INFINITY, f64::INFINITY, "Time of snap event 1 (applied at the first sample at or after it).";
