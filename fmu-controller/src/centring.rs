@@ -305,9 +305,17 @@ impl Centring {
     }
 
     /// b̂ = y − H_p⁻ᵀ (L − L0): the inertial pose that puts the legs at nominal length.
+    ///
+    /// Leg lengths that no leg can have (≤ 0 or not finite: the inputs' start value 0, before
+    /// a master that does no initial exchange has set them, or never connected) carry no
+    /// measurement: b̂ is then the nominal pose 0, so the law works as without centring
+    /// instead of chasing a pose 0.16 m away.
     #[inline]
     #[must_use]
     pub fn base_carried_pose(&self, inputs: &Inputs) -> [f64; DOF] {
+        if !leg_lengths_valid(inputs) {
+            return [0.0; DOF];
+        }
         let dl = Vector6::from_fn(|i, _| inputs.leg_lengths[i] - self.l0[i]);
         let q = self.h_inv_t * dl;
         std::array::from_fn(|i| inputs.pose[i] - q[i])
@@ -351,6 +359,13 @@ impl Centring {
         let b = self.base_carried_pose(inputs);
         std::array::from_fn(|i| std::array::from_fn(|r| self.steady[r] * b[i]))
     }
+}
+
+/// Whether the leg-length inputs are a measurement (every one finite and > 0).
+#[inline]
+#[must_use]
+pub fn leg_lengths_valid(inputs: &Inputs) -> bool {
+    inputs.leg_lengths.iter().all(|l| l.is_finite() && *l > 0.0)
 }
 
 /// The filter state in steady state for a unit constant input: `w = (I − Φ)⁻¹ (input)`.

@@ -80,6 +80,9 @@ pub struct ControllerFmu<L: ControllerLaw> {
     unstable: bool,
     /// The saturation warning was given (saves the logger's lookup on every later step).
     saturation_warned: bool,
+    /// Centring is on and the leg lengths were not yet seen valid (checked each step until
+    /// they are, warned once if a step is taken without them).
+    leg_lengths_pending: bool,
     /// The geometry's values, and whether they are written to the variables yet.
     geometry: (stewart::NominalGeometry, bool),
 }
@@ -102,6 +105,14 @@ impl<L: ControllerLaw> ControllerFmu<L> {
 /// Logger keys of the one-time warnings.
 const WARN_UNSTABLE: &str = "unstable tuning at initialization";
 const WARN_SATURATION: &str = "force limit reached";
+const WARN_LEG_LENGTHS: &str = "centring without leg lengths";
+
+/// Whether the law's `centring_bandwidth` parameter (if it has one) turns centring on.
+fn law_centring_on<L: ControllerLaw>(params: &[(&'static str, Real, bool)], v: &Values) -> bool {
+    params
+        .iter()
+        .any(|(name, h, _)| *name == "centring_bandwidth" && v[*h] > 0.0)
+}
 
 fn err(e: ControllerError) -> ModelError {
     ModelError::new(e.to_string())
@@ -250,6 +261,7 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
             inputs: Inputs::default(),
             unstable: unstable.is_some(),
             saturation_warned: false,
+            leg_lengths_pending: law_centring_on::<L>(&vars.params, v),
             geometry: (geometry, false),
         };
         m.read_inputs(v);
@@ -278,6 +290,19 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
         self.ctrl
             .do_step(t, h)
             .map_err(|e| ModelError::rejected(e.to_string()))?;
+        if self.leg_lengths_pending {
+            self.leg_lengths_pending = !crate::centring::leg_lengths_valid(&self.inputs);
+            if self.leg_lengths_pending {
+                log.warn_once(WARN_LEG_LENGTHS, || {
+                    format!(
+                        "centring is on, but the leg-length inputs at t = {t} are no leg \
+                         lengths ({:?} m): connect leg_length_1..6 to the plant's outputs; \
+                         until they are valid the centring loop holds the nominal pose",
+                        self.inputs.leg_lengths
+                    )
+                });
+            }
+        }
         if !self.saturation_warned {
             if let Some(s) = self.ctrl.first_saturation() {
                 self.saturation_warned = true;
