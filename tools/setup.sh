@@ -38,5 +38,7 @@ else
 fi
 
 cargo build --release -p fmu-bundle -p cosim
+# The metrics the sweeps and `maglev_cosim fit`/`evaluate` use (one implementation with the report).
+cargo build --release -p maglev-analysis --bin maglev-metrics
 target/release/fmu-bundle
 target/release/cosim pack --examples examples --fmus target/fmu --out target/ssp
