@@ -8,6 +8,9 @@ Real vs Float64, Integer vs Int32, C-int vs C-bool Booleans), keeps the FMU's lo
 
 from __future__ import annotations
 
+import inspect
+import itertools
+import weakref
 import ctypes
 import shutil
 import sys
@@ -97,26 +100,52 @@ class LogSink:
         return ""
 
 
+# fmpy's native logger proxy (fmpy.logging.addLoggerProxy) keeps the last registered Python
+# logger in one process-wide pointer and calls it for every FMI 2.0 instance that logs through
+# the proxy, ours or not (fmpy.ssp's, say). A thunk per instance would leave that pointer
+# dangling once the instance is gone, and the next FMU to log would crash the process. So one
+# thunk lives as long as the module and dispatches to the instance's sink by the
+# componentEnvironment token.
+_SINKS: "dict[int, weakref.WeakMethod | Callable]" = {}
+_NEXT_TOKEN = itertools.count(1)
+_FMI2_LOGGER = None
+
+
+def _dispatch_fmi2_log(env, instance_name, status, category, message):
+    ref = _SINKS.get(env or 0)
+    sink = ref() if isinstance(ref, weakref.WeakMethod) else ref
+    if sink is not None:
+        sink(status, category, message)
+
+
+def _release_sink(token: int) -> None:
+    _SINKS.pop(token, None)
+
+
 def make_fmi2_callbacks(sink: Callable[[int, object, object], None]):
     """fmi2CallbackFunctions whose logger calls sink(status, category, message).
 
     fmpy's native logger proxy formats the variadic message first (ctypes cannot receive
-    varargs). Keep the returned object alive as long as the instance.
+    varargs). Keep the returned object alive as long as the instance; its sink is dropped with
+    it (the callbacks object's finalizer).
     """
+    global _FMI2_LOGGER
     from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                            fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
     from fmpy import calloc, free
+    from fmpy.logging import addLoggerProxy
 
-    def logger(env, instance_name, status, category, message):
-        sink(status, category, message)
-
+    if _FMI2_LOGGER is None:
+        _FMI2_LOGGER = fmi2CallbackLoggerTYPE(_dispatch_fmi2_log)
+    token = next(_NEXT_TOKEN)
+    _SINKS[token] = weakref.WeakMethod(sink) if inspect.ismethod(sink) else sink
     cb = fmi2CallbackFunctions()
-    cb.logger = fmi2CallbackLoggerTYPE(logger)
+    cb.logger = _FMI2_LOGGER
     cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
     cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-    from fmpy.logging import addLoggerProxy
+    cb.componentEnvironment = token
     addLoggerProxy(byref(cb))
-    cb._py_logger = logger  # noqa: SLF001 (keep the Python function alive)
+    weakref.finalize(cb, _release_sink, token)
     return cb
 
 
