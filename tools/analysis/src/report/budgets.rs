@@ -88,7 +88,7 @@ impl Budgets {
                 if ok_force { "yes" } else { "**no**" }
             );
         }
-        let _ = writeln!(md, "\n(The paper-sine rows re-run the Fig. 9 case on the cores for 6.6 s from rest, so the peaks include the start-up; their band ratios concern a 1e-4 m, 9.6 Hz base sine = 37 mg, far above any on-orbit level, so only their stroke and force budgets matter.) Stroke: the LADRC holds the payload at an *inertial* pose, so any quasi-steady base acceleration a_qs makes the relative displacement grow as ½·a_qs·t²: at 1 µg the ±10 mm stroke is used up in 45 s. The zero-mean disturbances here do not show it, but a flight isolator needs a low-bandwidth centring loop on the relative position (outside this analysis and the paper).\n");
+        let _ = writeln!(md, "\n(The paper-sine rows re-run the Fig. 9 case on the cores for 6.6 s from rest, so the peaks include the start-up; their band ratios concern a 1e-4 m, 9.6 Hz base sine = 37 mg, far above any on-orbit level, so only their stroke and force budgets matter.) Stroke: the LADRC holds the payload at an *inertial* pose, so any quasi-steady base acceleration a_qs makes the relative displacement grow as ½·a_qs·t²: at 1 µg the ±10 mm stroke is used up in 45 s. The zero-mean disturbances here do not show it, and a flight isolator needs a low-bandwidth centring loop on the relative position: see the section on stroke centring below.\n");
     }
 }
 
