@@ -181,20 +181,15 @@ class Opened:
             self.fmu = FMU3Slave(**kw)
             self.fmu.instantiate(logMessage=log_message)
         else:
-            from fmpy import calloc, free
-            from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE,
-                                   fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
-                                   fmi2CallbackLoggerTYPE)
-            from fmpy.logging import addLoggerProxy
+            from fmpy.fmi2 import FMU2Slave
+            # The project's callbacks: fmpy's logger proxy keeps one process-wide logger
+            # pointer, which a thunk of our own would leave dangling for later tests.
+            from maglev_cosim.fmu import make_fmi2_callbacks
 
-            def logger(env, instance, status, category, message):
+            def logger(status, category, message):
                 self.messages.append((status, dec(category), dec(message)))
 
-            cb = fmi2CallbackFunctions()
-            cb.logger = fmi2CallbackLoggerTYPE(logger)
-            cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-            cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-            addLoggerProxy(ctypes.byref(cb))
+            cb = make_fmi2_callbacks(logger)
             self._cb, self._logger = cb, logger
             self.fmu = FMU2Slave(**kw)
             self.fmu.instantiate(callbacks=cb)

@@ -8,8 +8,7 @@ import pathlib
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+from fmpy.fmi2 import FMU2Slave
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU_DIR = ROOT / "target" / "fmu"
@@ -33,14 +32,10 @@ class Fmu:
         mid = self.md.coSimulation.modelIdentifier
         if version == "fmi2":
             self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=d, modelIdentifier=mid, instanceName=instance)
-            cb = fmi2CallbackFunctions()
-            cb.logger = fmi2CallbackLoggerTYPE(self._log2)
-            libc = ctypes.CDLL(None)
-            libc.calloc.restype = ctypes.c_void_p
-            cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(lambda n, s: libc.calloc(n, s))
-            cb.freeMemory = fmi2CallbackFreeMemoryTYPE(lambda p: None)
-            from fmpy.logging import addLoggerProxy
-            addLoggerProxy(ctypes.byref(cb))
+            # The project's callbacks: fmpy's logger proxy keeps one process-wide logger
+            # pointer, which a thunk of our own would leave dangling for later tests.
+            from maglev_cosim.fmu import make_fmi2_callbacks
+            cb = make_fmi2_callbacks(self._log2_sink)
             self._cb = cb
             self.fmu.instantiate(callbacks=cb)
         else:
@@ -48,7 +43,7 @@ class Fmu:
             self.fmu = FMU3Slave(guid=self.md.guid, unzipDirectory=d, modelIdentifier=mid, instanceName=instance)
             self.fmu.instantiate(logMessage=self._log3)
 
-    def _log2(self, env, name, status, category, message):
+    def _log2_sink(self, status, category, message):
         self.log.append((status, category.decode(), message.decode()))
 
     def _log3(self, env, status, category, message):
