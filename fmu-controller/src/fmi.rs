@@ -108,7 +108,7 @@ const WARN_SATURATION: &str = "force limit reached";
 const WARN_LEG_LENGTHS: &str = "centring without leg lengths";
 
 /// Whether the law's `centring_bandwidth` parameter (if it has one) turns centring on.
-fn law_centring_on<L: ControllerLaw>(params: &[(&'static str, Real, bool)], v: &Values) -> bool {
+fn law_centring_on(params: &[(&'static str, Real, bool)], v: &Values) -> bool {
     params
         .iter()
         .any(|(name, h, _)| *name == "centring_bandwidth" && v[*h] > 0.0)
@@ -261,7 +261,7 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
             inputs: Inputs::default(),
             unstable: unstable.is_some(),
             saturation_warned: false,
-            leg_lengths_pending: law_centring_on::<L>(&vars.params, v),
+            leg_lengths_pending: law_centring_on(&vars.params, v),
             geometry: (geometry, false),
         };
         m.read_inputs(v);
