@@ -644,6 +644,9 @@ macro_rules! api_fn {
     ($name:literal) => {
         &$crate::api::ALL[const { $crate::api::index($name) }]
     };
+    (@ident $name:ident) => {
+        &$crate::api::ALL[const { $crate::api::index(stringify!($name)) }]
+    };
 }
 
 #[cfg(test)]

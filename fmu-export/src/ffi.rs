@@ -247,3 +247,47 @@ pub unsafe fn cstrs<'a>(
 pub fn unsupported(what: &str) -> CallResult {
     Err(CallError(format!("{what} is not supported by this FMU")))
 }
+
+/// `fmi2FreeInstance` / `fmi3FreeInstance`: a panic in a model's destructor stays here.
+///
+/// # Safety
+/// `c` null or a live handle of this model.
+pub unsafe fn free_instance<M: Model>(c: *mut c_void) {
+    let _ = catch_unwind(|| Handle::<M>::free(c));
+}
+
+/// `fmi2ExitInitializationMode` / `fmi3ExitInitializationMode`.
+///
+/// # Safety
+/// `c` null or a live handle of this model.
+pub unsafe fn exit_initialization_mode<M: Model>(c: *mut c_void, func: &'static ApiFn) -> i32 {
+    guard::<M>(c, func, |i| i.exit_initialization())
+}
+
+/// `fmi2Terminate` / `fmi3Terminate`.
+///
+/// # Safety
+/// `c` null or a live handle of this model.
+pub unsafe fn terminate<M: Model>(c: *mut c_void, func: &'static ApiFn) -> i32 {
+    guard::<M>(c, func, |i| i.terminate())
+}
+
+/// `fmi2Reset` / `fmi3Reset`.
+///
+/// # Safety
+/// `c` null or a live handle of this model.
+pub unsafe fn reset<M: Model>(c: *mut c_void, func: &'static ApiFn) -> i32 {
+    guard::<M>(c, func, |i| i.reset())
+}
+
+/// A function this layer does not implement: Error, logged with `why` (the capability flag
+/// of the model description that says so).
+///
+/// # Safety
+/// `c` null or a live handle of this model.
+pub unsafe fn unsupported_call<M: Model>(c: *mut c_void, func: &'static ApiFn, why: &str) -> i32 {
+    if c.is_null() {
+        return Status::Error as i32;
+    }
+    guard::<M>(c, func, |_| unsupported(why))
+}

@@ -17,7 +17,7 @@
 //!
 //! Bounds: one doStep takes at most [`MAX_INTERNAL_STEPS`] internal steps (the model says how
 //! many it needs, [`Model::internal_steps`]); array arguments hold at most
-//! [`ffi::MAX_ARRAY_LEN`] elements, serialized FMU states at most [`fmi2::MAX_STATE_BYTES`].
+//! [`ffi::MAX_ARRAY_LEN`] elements, serialized FMU states at most [`state_calls::MAX_STATE_BYTES`].
 //! Larger requests are refused at once: a doStep with Discard (nothing changed; FMI 3.0 stays
 //! in Step Mode, FMI 2.0 enters stepFailed), any other call with Error, which, like every
 //! Error return, leaves the values unchanged and the instance in the standard's error state
@@ -25,6 +25,8 @@
 //! ([`SpecCell`]): loading and unloading the library leaks nothing.
 
 pub mod api;
+#[doc(hidden)]
+pub mod export;
 pub mod ffi;
 pub mod fmi2;
 pub mod fmi3;
@@ -33,9 +35,11 @@ mod logger;
 mod model;
 mod spec;
 mod state;
+pub mod state_calls;
 mod table;
 mod values;
 
+pub use fmi_abi as abi;
 pub use instance::{CallError, CallResult, Instance, Mode, Snapshot};
 pub use logger::{Logger, Status};
 pub use model::{InternalSteps, Model, ModelError, MAX_INTERNAL_STEPS};
@@ -61,8 +65,8 @@ macro_rules! export_fmu {
         pub fn __fmu_spec() -> $crate::SpecRef<$M> {
             __FMU_SPEC.acquire()
         }
-        $crate::export_fmi2!($M, __fmu_spec);
-        $crate::export_fmi3!($M, __fmu_spec);
+        $crate::abi::fmi2_functions!($crate::__export_functions![fmi2, $M, __fmu_spec]);
+        $crate::abi::fmi3_functions!($crate::__export_functions![fmi3, $M, __fmu_spec]);
         /// The layer's function list ([`api::ALL`]): `*n` entries, for test harnesses.
         #[no_mangle]
         pub unsafe extern "C" fn fmu_export_api(n: *mut usize) -> *const $crate::api::ApiEntry {

@@ -75,47 +75,7 @@ impl Model for Panicky {
 
 export_fmu!(Panicky);
 
-type Log3 = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
-extern "C" {
-    fn fmi3InstantiateCoSimulation(
-        n: *const c_char,
-        t: *const c_char,
-        r: *const c_char,
-        v: bool,
-        l: bool,
-        em: bool,
-        er: bool,
-        req: *const u32,
-        nreq: usize,
-        env: *mut c_void,
-        log: Option<Log3>,
-        iu: *mut c_void,
-    ) -> *mut c_void;
-    fn fmi3EnterInitializationMode(
-        c: *mut c_void,
-        td: bool,
-        tol: f64,
-        t0: f64,
-        sd: bool,
-        t1: f64,
-    ) -> c_int;
-    fn fmi3ExitInitializationMode(c: *mut c_void) -> c_int;
-    fn fmi3SetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *const f64, nv: usize) -> c_int;
-    fn fmi3GetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *mut f64, nv: usize) -> c_int;
-    fn fmi3DoStep(
-        c: *mut c_void,
-        t: f64,
-        h: f64,
-        nsp: bool,
-        a: *mut bool,
-        b: *mut bool,
-        e: *mut bool,
-        lst: *mut f64,
-    ) -> c_int;
-    fn fmi3SetDebugLogging(c: *mut c_void, on: bool, n: usize, cats: *const *const c_char)
-        -> c_int;
-    fn fmi3FreeInstance(c: *mut c_void);
-}
+use fmi_abi::fmi3::linked::*;
 
 static LOG: Mutex<Vec<(c_int, String, String)>> = Mutex::new(Vec::new());
 
@@ -153,7 +113,7 @@ fn panic_is_caught_logged_and_makes_the_instance_fatal() {
             0,
             std::ptr::null_mut(),
             Some(logger),
-            std::ptr::null_mut(),
+            None,
         );
         assert!(!c.is_null());
         assert_eq!(

@@ -9,163 +9,13 @@ use std::sync::Mutex;
 #[allow(unused_imports)]
 use fmu_oscillator as _;
 
-#[repr(C)]
-struct Fmi2Callbacks {
-    logger: Option<Fmi2Logger>,
-    allocate: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
-    free: Option<unsafe extern "C" fn(*mut c_void)>,
-    step_finished: *mut c_void,
-    env: *mut c_void,
-}
-type Fmi2Logger =
-    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
-type Fmi3Logger = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
+use fmi_abi::fmi2::linked::*;
+use fmi_abi::fmi2::{fmi2CallbackFunctions, fmi2CallbackLogger};
+use fmi_abi::fmi3::linked::*;
 
+// The export layer's own tool symbol (not an FMI function) of the linked FMU.
 extern "C" {
-    fn fmi2Instantiate(
-        n: *const c_char,
-        t: c_int,
-        g: *const c_char,
-        r: *const c_char,
-        f: *const Fmi2Callbacks,
-        v: c_int,
-        l: c_int,
-    ) -> *mut c_void;
-    fn fmi2FreeInstance(c: *mut c_void);
-    fn fmi2SetupExperiment(
-        c: *mut c_void,
-        td: c_int,
-        tol: f64,
-        t0: f64,
-        sd: c_int,
-        t1: f64,
-    ) -> c_int;
-    fn fmi2EnterInitializationMode(c: *mut c_void) -> c_int;
-    fn fmi2ExitInitializationMode(c: *mut c_void) -> c_int;
-    fn fmi2Terminate(c: *mut c_void) -> c_int;
-    fn fmi2Reset(c: *mut c_void) -> c_int;
-    fn fmi2GetReal(c: *mut c_void, vr: *const u32, n: usize, v: *mut f64) -> c_int;
-    fn fmi2SetReal(c: *mut c_void, vr: *const u32, n: usize, v: *const f64) -> c_int;
-    fn fmi2GetBoolean(c: *mut c_void, vr: *const u32, n: usize, v: *mut c_int) -> c_int;
-    fn fmi2DoStep(c: *mut c_void, t: f64, h: f64, nsp: c_int) -> c_int;
-    fn fmi2CancelStep(c: *mut c_void) -> c_int;
-    fn fmi2GetFMUstate(c: *mut c_void, s: *mut *mut c_void) -> c_int;
-    fn fmi2SetFMUstate(c: *mut c_void, s: *mut c_void) -> c_int;
-    fn fmi2FreeFMUstate(c: *mut c_void, s: *mut *mut c_void) -> c_int;
-    fn fmi2SerializedFMUstateSize(c: *mut c_void, s: *mut c_void, n: *mut usize) -> c_int;
-    fn fmi2SerializeFMUstate(c: *mut c_void, s: *mut c_void, b: *mut c_char, n: usize) -> c_int;
-    fn fmi2DeSerializeFMUstate(
-        c: *mut c_void,
-        b: *const c_char,
-        n: usize,
-        s: *mut *mut c_void,
-    ) -> c_int;
-    fn fmi2GetDirectionalDerivative(
-        c: *mut c_void,
-        u: *const u32,
-        nu: usize,
-        k: *const u32,
-        nk: usize,
-        dk: *const f64,
-        du: *mut f64,
-    ) -> c_int;
-    fn fmi2SetRealInputDerivatives(
-        c: *mut c_void,
-        vr: *const u32,
-        n: usize,
-        o: *const c_int,
-        v: *const f64,
-    ) -> c_int;
-    fn fmi2GetRealStatus(c: *mut c_void, k: c_int, v: *mut f64) -> c_int;
-    fn fmi2SetDebugLogging(
-        c: *mut c_void,
-        on: c_int,
-        n: usize,
-        cats: *const *const c_char,
-    ) -> c_int;
-
-    fn fmi3InstantiateCoSimulation(
-        n: *const c_char,
-        t: *const c_char,
-        r: *const c_char,
-        v: bool,
-        l: bool,
-        em: bool,
-        er: bool,
-        req: *const u32,
-        nreq: usize,
-        env: *mut c_void,
-        log: Option<Fmi3Logger>,
-        iu: *mut c_void,
-    ) -> *mut c_void;
-    fn fmi3InstantiateModelExchange(
-        n: *const c_char,
-        t: *const c_char,
-        r: *const c_char,
-        v: bool,
-        l: bool,
-        env: *mut c_void,
-        log: Option<Fmi3Logger>,
-    ) -> *mut c_void;
-    fn fmi3FreeInstance(c: *mut c_void);
-    fn fmi3EnterInitializationMode(
-        c: *mut c_void,
-        td: bool,
-        tol: f64,
-        t0: f64,
-        sd: bool,
-        t1: f64,
-    ) -> c_int;
-    fn fmi3ExitInitializationMode(c: *mut c_void) -> c_int;
-    fn fmi3EnterStepMode(c: *mut c_void) -> c_int;
-    fn fmi3GetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *mut f64, nv: usize) -> c_int;
-    fn fmi3SetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *const f64, nv: usize) -> c_int;
-    fn fmi3GetFloat32(c: *mut c_void, vr: *const u32, n: usize, v: *mut f32, nv: usize) -> c_int;
-    fn fmi3GetInt64(c: *mut c_void, vr: *const u32, n: usize, v: *mut i64, nv: usize) -> c_int;
-    fn fmi3GetClock(c: *mut c_void, vr: *const u32, n: usize, v: *mut bool) -> c_int;
-    fn fmi3DoStep(
-        c: *mut c_void,
-        t: f64,
-        h: f64,
-        nsp: bool,
-        ehn: *mut bool,
-        ts: *mut bool,
-        er: *mut bool,
-        lst: *mut f64,
-    ) -> c_int;
-    fn fmi3GetFMUState(c: *mut c_void, s: *mut *mut c_void) -> c_int;
-    fn fmi3SetFMUState(c: *mut c_void, s: *mut c_void) -> c_int;
-    fn fmi3FreeFMUState(c: *mut c_void, s: *mut *mut c_void) -> c_int;
-    fn fmi3SerializedFMUStateSize(c: *mut c_void, s: *mut c_void, n: *mut usize) -> c_int;
-    fn fmi3SerializeFMUState(c: *mut c_void, s: *mut c_void, b: *mut u8, n: usize) -> c_int;
-    fn fmi3DeserializeFMUState(
-        c: *mut c_void,
-        b: *const u8,
-        n: usize,
-        s: *mut *mut c_void,
-    ) -> c_int;
-    fn fmi3GetNumberOfVariableDependencies(c: *mut c_void, vr: u32, n: *mut usize) -> c_int;
-    fn fmi3GetVariableDependencies(
-        c: *mut c_void,
-        d: u32,
-        ed: *mut usize,
-        ind: *mut u32,
-        ei: *mut usize,
-        k: *mut c_int,
-        n: usize,
-    ) -> c_int;
-    fn fmi3UpdateDiscreteStates(
-        c: *mut c_void,
-        a: *mut bool,
-        b: *mut bool,
-        cc: *mut bool,
-        d: *mut bool,
-        e: *mut bool,
-        f: *mut f64,
-    ) -> c_int;
-    fn fmi3Terminate(c: *mut c_void) -> c_int;
-    fn fmi3Reset(c: *mut c_void) -> c_int;
-    fn fmu_export_model_description(v: c_int) -> *const c_char;
+    fn fmu_export_model_description(version: c_int) -> *const c_char;
 }
 
 const OK: c_int = 0;
@@ -250,7 +100,7 @@ struct Fmu {
     ver: Ver,
     c: *mut c_void,
     env: *mut c_void,
-    _cb: Box<Fmi2Callbacks>,
+    _cb: Box<fmi2CallbackFunctions>,
 }
 
 unsafe impl Send for Fmu {}
@@ -260,14 +110,14 @@ impl Fmu {
         let env = new_log();
         let name = c"osc";
         let tok = token();
-        let cb = Box::new(Fmi2Callbacks {
-            logger: Some(unsafe {
-                std::mem::transmute::<*const (), Fmi2Logger>(logger2 as *const ())
-            }),
-            allocate: None,
-            free: None,
-            step_finished: std::ptr::null_mut(),
-            env,
+        let cb = Box::new(fmi2CallbackFunctions {
+            logger: unsafe {
+                std::mem::transmute::<*const (), fmi2CallbackLogger>(logger2 as *const ())
+            },
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: env,
         });
         let c = unsafe {
             match ver {
@@ -286,7 +136,7 @@ impl Fmu {
                     0,
                     env,
                     Some(logger3),
-                    std::ptr::null_mut(),
+                    None,
                 ),
             }
         };
@@ -787,7 +637,7 @@ fn instantiation_checks_token_and_interface() {
             0,
             env,
             Some(logger3),
-            std::ptr::null_mut(),
+            None,
         );
         assert!(c.is_null());
         assert!(take_last(env).contains("instantiationToken mismatch"));
@@ -803,7 +653,7 @@ fn instantiation_checks_token_and_interface() {
             0,
             env,
             Some(logger3),
-            std::ptr::null_mut(),
+            None,
         );
         assert!(c.is_null());
         assert!(take_last(env).contains("eventModeUsed"));
@@ -818,14 +668,12 @@ fn instantiation_checks_token_and_interface() {
         );
         assert!(c.is_null());
         assert!(take_last(env).contains("Co-Simulation only"));
-        let cb = Fmi2Callbacks {
-            logger: Some(std::mem::transmute::<*const (), Fmi2Logger>(
-                logger2 as *const (),
-            )),
-            allocate: None,
-            free: None,
-            step_finished: std::ptr::null_mut(),
-            env,
+        let cb = fmi2CallbackFunctions {
+            logger: std::mem::transmute::<*const (), fmi2CallbackLogger>(logger2 as *const ()),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: env,
         };
         let c = fmi2Instantiate(
             c"x".as_ptr(),

@@ -3,25 +3,9 @@
 //! last fmiFreeInstance leaks nothing). Its own test binary: no other test holds instances.
 
 use fmu_oscillator::__FMU_SPEC;
-use std::ffi::{c_char, c_void, CString};
+use std::ffi::{c_void, CString};
 
-extern "C" {
-    fn fmi3InstantiateCoSimulation(
-        n: *const c_char,
-        t: *const c_char,
-        r: *const c_char,
-        v: bool,
-        l: bool,
-        em: bool,
-        er: bool,
-        req: *const u32,
-        nreq: usize,
-        env: *mut c_void,
-        log: *const c_void,
-        iu: *mut c_void,
-    ) -> *mut c_void;
-    fn fmi3FreeInstance(c: *mut c_void);
-}
+use fmi_abi::fmi3::linked::{fmi3FreeInstance, fmi3InstantiateCoSimulation};
 
 fn instantiate(token: &CString) -> *mut c_void {
     unsafe {
@@ -36,8 +20,8 @@ fn instantiate(token: &CString) -> *mut c_void {
             std::ptr::null(),
             0,
             std::ptr::null_mut(),
-            std::ptr::null(),
-            std::ptr::null_mut(),
+            None,
+            None,
         )
     }
 }

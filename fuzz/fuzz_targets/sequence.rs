@@ -16,107 +16,21 @@ use std::ffi::{c_char, c_int, c_void, CStr};
 #[allow(unused_imports)]
 use fmu_plant as _;
 
-#[repr(C)]
-struct Fmi2Callbacks {
-    // The layer calls the logger as logger(env, name, status, category, "%s", message): with
-    // the C calling convention a six-argument function receives the message as the sixth.
-    logger: unsafe extern "C" fn(
-        *mut c_void,
-        *const c_char,
-        c_int,
-        *const c_char,
-        *const c_char,
-        *const c_char,
-    ),
-    allocate: *mut c_void,
-    free: *mut c_void,
-    step_finished: *mut c_void,
-    env: *mut c_void,
-}
+use fmi_abi::fmi2::linked::*;
+use fmi_abi::fmi2::{fmi2CallbackFunctions, fmi2CallbackLogger};
+use fmi_abi::fmi3::linked::*;
 
-extern "C" {
-    fn fmi2Instantiate(
-        n: *const c_char,
-        t: c_int,
-        g: *const c_char,
-        r: *const c_char,
-        f: *const Fmi2Callbacks,
-        v: c_int,
-        l: c_int,
-    ) -> *mut c_void;
-    fn fmi2FreeInstance(c: *mut c_void);
-    fn fmi2SetupExperiment(
-        c: *mut c_void,
-        td: c_int,
-        tol: f64,
-        t0: f64,
-        sd: c_int,
-        t1: f64,
-    ) -> c_int;
-    fn fmi2EnterInitializationMode(c: *mut c_void) -> c_int;
-    fn fmi2ExitInitializationMode(c: *mut c_void) -> c_int;
-    fn fmi2Terminate(c: *mut c_void) -> c_int;
-    fn fmi2Reset(c: *mut c_void) -> c_int;
-    fn fmi2GetReal(c: *mut c_void, vr: *const u32, n: usize, v: *mut f64) -> c_int;
-    fn fmi2SetReal(c: *mut c_void, vr: *const u32, n: usize, v: *const f64) -> c_int;
-    fn fmi2GetBoolean(c: *mut c_void, vr: *const u32, n: usize, v: *mut c_int) -> c_int;
-    fn fmi2DoStep(c: *mut c_void, t: f64, h: f64, nsp: c_int) -> c_int;
-    fn fmi2GetFMUstate(c: *mut c_void, s: *mut *mut c_void) -> c_int;
-    fn fmi2SetFMUstate(c: *mut c_void, s: *mut c_void) -> c_int;
-    fn fmi2FreeFMUstate(c: *mut c_void, s: *mut *mut c_void) -> c_int;
-    fn fmi2SerializedFMUstateSize(c: *mut c_void, s: *mut c_void, n: *mut usize) -> c_int;
-    fn fmi2SerializeFMUstate(c: *mut c_void, s: *mut c_void, b: *mut c_char, n: usize) -> c_int;
-    fn fmi2DeSerializeFMUstate(
-        c: *mut c_void,
-        b: *const c_char,
-        n: usize,
-        s: *mut *mut c_void,
-    ) -> c_int;
-    fn fmi2SetDebugLogging(
-        c: *mut c_void,
-        on: c_int,
-        n: usize,
-        cats: *const *const c_char,
-    ) -> c_int;
-    fn fmi2GetRealStatus(c: *mut c_void, k: c_int, v: *mut f64) -> c_int;
-    fn fmi3InstantiateCoSimulation(
-        n: *const c_char,
-        t: *const c_char,
-        r: *const c_char,
-        v: bool,
-        l: bool,
-        em: bool,
-        er: bool,
-        req: *const u32,
-        nreq: usize,
-        env: *mut c_void,
-        log: unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char),
-        iu: *mut c_void,
-    ) -> *mut c_void;
-    fn fmi3FreeInstance(c: *mut c_void);
-    fn fmi3EnterInitializationMode(
-        c: *mut c_void,
-        td: bool,
-        tol: f64,
-        t0: f64,
-        sd: bool,
-        t1: f64,
-    ) -> c_int;
-    fn fmi3ExitInitializationMode(c: *mut c_void) -> c_int;
-    fn fmi3DoStep(
-        c: *mut c_void,
-        t: f64,
-        h: f64,
-        nsp: bool,
-        e: *mut bool,
-        te: *mut bool,
-        er: *mut bool,
-        l: *mut f64,
-    ) -> c_int;
-    fn fmi3GetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *mut f64, nv: usize) -> c_int;
-    fn fmi3SetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *const f64, nv: usize) -> c_int;
-    fn fmi3GetNumberOfVariableDependencies(c: *mut c_void, vr: u32, n: *mut usize) -> c_int;
-}
+// The layer calls the logger as logger(env, name, status, category, "%s", message): with the C
+// calling convention a six-argument function receives the message as the sixth, so `log2` is a
+// plain function standing in for the variadic callback.
+type Log2 = unsafe extern "C" fn(
+    *mut c_void,
+    *const c_char,
+    c_int,
+    *const c_char,
+    *const c_char,
+    *const c_char,
+);
 
 fn check_message(msg: &CStr) {
     let m = msg.to_string_lossy();
@@ -176,12 +90,12 @@ unsafe fn run(inp: &mut Input, three: bool) {
     // Holding the description keeps it built for the whole input.
     let spec = fmu_plant::__fmu_spec();
     let token = std::ffi::CString::new(spec.description.token.clone()).unwrap();
-    let cb = Fmi2Callbacks {
-        logger: log2,
-        allocate: std::ptr::null_mut(),
-        free: std::ptr::null_mut(),
-        step_finished: std::ptr::null_mut(),
-        env: std::ptr::null_mut(),
+    let cb = fmi2CallbackFunctions {
+        logger: std::mem::transmute::<Log2, fmi2CallbackLogger>(log2),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
     };
     let new = || {
         if three {
@@ -196,8 +110,8 @@ unsafe fn run(inp: &mut Input, three: bool) {
                 std::ptr::null(),
                 0,
                 std::ptr::null_mut(),
-                log3,
-                std::ptr::null_mut(),
+                Some(log3),
+                None,
             )
         } else {
             fmi2Instantiate(
@@ -352,8 +266,5 @@ unsafe fn run(inp: &mut Input, three: bool) {
 }
 
 unsafe fn fmu_plant_terminate3(c: *mut c_void) -> c_int {
-    extern "C" {
-        fn fmi3Terminate(c: *mut c_void) -> c_int;
-    }
     fmi3Terminate(c)
 }

@@ -9,107 +9,13 @@ use std::collections::HashMap;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::sync::Mutex;
 
-#[repr(C)]
-struct Fmi2Callbacks {
-    logger: Option<Fmi2Logger>,
-    allocate: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
-    free: Option<unsafe extern "C" fn(*mut c_void)>,
-    step_finished: *mut c_void,
-    env: *mut c_void,
-}
-type Fmi2Logger =
-    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
-type Fmi3Logger = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
+use fmi_abi::fmi2::linked::*;
+use fmi_abi::fmi2::{fmi2CallbackFunctions, fmi2CallbackLogger};
+use fmi_abi::fmi3::linked::*;
 
+// The export layer's own tool symbol (not an FMI function) of the linked FMU.
 extern "C" {
-    fn fmi2Instantiate(
-        n: *const c_char,
-        t: c_int,
-        g: *const c_char,
-        r: *const c_char,
-        f: *const Fmi2Callbacks,
-        v: c_int,
-        l: c_int,
-    ) -> *mut c_void;
-    fn fmi2FreeInstance(c: *mut c_void);
-    fn fmi2SetupExperiment(
-        c: *mut c_void,
-        td: c_int,
-        tol: f64,
-        t0: f64,
-        sd: c_int,
-        t1: f64,
-    ) -> c_int;
-    fn fmi2EnterInitializationMode(c: *mut c_void) -> c_int;
-    fn fmi2ExitInitializationMode(c: *mut c_void) -> c_int;
-    fn fmi2GetReal(c: *mut c_void, vr: *const u32, n: usize, v: *mut f64) -> c_int;
-    fn fmi2SetReal(c: *mut c_void, vr: *const u32, n: usize, v: *const f64) -> c_int;
-    fn fmi2SetBoolean(c: *mut c_void, vr: *const u32, n: usize, v: *const c_int) -> c_int;
-    fn fmi2DoStep(c: *mut c_void, t: f64, h: f64, nsp: c_int) -> c_int;
-    fn fmi2GetFMUstate(c: *mut c_void, s: *mut *mut c_void) -> c_int;
-    fn fmi2SetFMUstate(c: *mut c_void, s: *mut c_void) -> c_int;
-    fn fmi2FreeFMUstate(c: *mut c_void, s: *mut *mut c_void) -> c_int;
-    fn fmi2SerializedFMUstateSize(c: *mut c_void, s: *mut c_void, n: *mut usize) -> c_int;
-    fn fmi2SerializeFMUstate(c: *mut c_void, s: *mut c_void, b: *mut c_char, n: usize) -> c_int;
-    fn fmi2DeSerializeFMUstate(
-        c: *mut c_void,
-        b: *const c_char,
-        n: usize,
-        s: *mut *mut c_void,
-    ) -> c_int;
-
-    fn fmi3InstantiateCoSimulation(
-        n: *const c_char,
-        t: *const c_char,
-        r: *const c_char,
-        v: bool,
-        l: bool,
-        em: bool,
-        er: bool,
-        req: *const u32,
-        nreq: usize,
-        env: *mut c_void,
-        log: Option<Fmi3Logger>,
-        iu: *mut c_void,
-    ) -> *mut c_void;
-    fn fmi3FreeInstance(c: *mut c_void);
-    fn fmi3SetDebugLogging(c: *mut c_void, on: bool, n: usize, cats: *const *const c_char)
-        -> c_int;
-    fn fmi3EnterInitializationMode(
-        c: *mut c_void,
-        td: bool,
-        tol: f64,
-        t0: f64,
-        sd: bool,
-        t1: f64,
-    ) -> c_int;
-    fn fmi3ExitInitializationMode(c: *mut c_void) -> c_int;
-    fn fmi3GetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *mut f64, nv: usize) -> c_int;
-    fn fmi3SetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *const f64, nv: usize) -> c_int;
-    fn fmi3SetBoolean(c: *mut c_void, vr: *const u32, n: usize, v: *const bool, nv: usize)
-        -> c_int;
-    fn fmi3DoStep(
-        c: *mut c_void,
-        t: f64,
-        h: f64,
-        nsp: bool,
-        ehn: *mut bool,
-        ts: *mut bool,
-        er: *mut bool,
-        lst: *mut f64,
-    ) -> c_int;
-    fn fmi3GetFMUState(c: *mut c_void, s: *mut *mut c_void) -> c_int;
-    fn fmi3SetFMUState(c: *mut c_void, s: *mut c_void) -> c_int;
-    fn fmi3FreeFMUState(c: *mut c_void, s: *mut *mut c_void) -> c_int;
-    fn fmi3SerializedFMUStateSize(c: *mut c_void, s: *mut c_void, n: *mut usize) -> c_int;
-    fn fmi3SerializeFMUState(c: *mut c_void, s: *mut c_void, b: *mut u8, n: usize) -> c_int;
-    fn fmi3DeserializeFMUState(
-        c: *mut c_void,
-        b: *const u8,
-        n: usize,
-        s: *mut *mut c_void,
-    ) -> c_int;
-    fn fmu_export_model_description(v: c_int) -> *const c_char;
+    fn fmu_export_model_description(version: c_int) -> *const c_char;
 }
 
 /// fmi2OK / fmi3OK.
@@ -176,7 +82,7 @@ pub struct Fmu {
     pub ver: Ver,
     c: *mut c_void,
     env: *mut c_void,
-    _cb: Box<Fmi2Callbacks>,
+    _cb: Box<fmi2CallbackFunctions>,
     vrs: HashMap<String, u32>,
 }
 
@@ -211,14 +117,14 @@ impl Fmu {
         let env = new_log();
         let cname = CString::new(name).unwrap();
         let tok = CString::new(md.token).unwrap();
-        let cb = Box::new(Fmi2Callbacks {
-            logger: Some(unsafe {
-                std::mem::transmute::<*const (), Fmi2Logger>(logger2 as *const ())
-            }),
-            allocate: None,
-            free: None,
-            step_finished: std::ptr::null_mut(),
-            env,
+        let cb = Box::new(fmi2CallbackFunctions {
+            logger: unsafe {
+                std::mem::transmute::<*const (), fmi2CallbackLogger>(logger2 as *const ())
+            },
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: env,
         });
         let c = unsafe {
             match ver {
@@ -243,7 +149,7 @@ impl Fmu {
                     0,
                     env,
                     Some(logger3),
-                    std::ptr::null_mut(),
+                    None,
                 ),
             }
         };

@@ -1,0 +1,353 @@
+//! The C functions of both standards, generated from `fmi-abi`'s function lists.
+//!
+//! `fmi_abi::fmi2_functions!` / `fmi3_functions!` hand every signature to
+//! [`__export_functions!`](crate::__export_functions), which defines the `#[no_mangle]`
+//! function with exactly that signature. Its body is chosen by name in
+//! [`__fmi_body!`](crate::__fmi_body): a call of the implementation in `fmi2.rs`, `fmi3.rs`
+//! or the version-independent `ffi.rs`. The getters and setters of types the layer does not
+//! store share one arm that checks the call as a real getter would; every other function the
+//! layer does not implement shares one arm that returns Error with its reason
+//! ([`unsupported_reason`], checked at compile time: a new function without a reason does
+//! not build). So each signature is written once, in `fmi-abi`, and each behaviour once here.
+
+/// Why the layer refuses `name`: the capability flag of the model description that says so.
+/// Evaluated in a `const` block; panics (a build error) for a function without a reason.
+#[must_use]
+pub const fn unsupported_reason(name: &str) -> &'static str {
+    const REASONS: &[(&str, &str)] = &[
+        (
+            "fmi2GetDirectionalDerivative",
+            "directional derivatives (providesDirectionalDerivative=false)",
+        ),
+        (
+            "fmi2SetRealInputDerivatives",
+            "input derivatives (canInterpolateInputs=false)",
+        ),
+        (
+            "fmi2GetRealOutputDerivatives",
+            "output derivatives (maxOutputDerivativeOrder=0)",
+        ),
+        (
+            "fmi3GetOutputDerivatives",
+            "output derivatives (maxOutputDerivativeOrder=0)",
+        ),
+        (
+            "fmi3GetDirectionalDerivative",
+            "directional derivatives (providesDirectionalDerivatives=false)",
+        ),
+        (
+            "fmi3GetAdjointDerivative",
+            "adjoint derivatives (providesAdjointDerivatives=false)",
+        ),
+        ("fmi3EnterEventMode", "event mode (hasEventMode=false)"),
+        (
+            "fmi3UpdateDiscreteStates",
+            "event mode (hasEventMode=false)",
+        ),
+        (
+            "fmi3EvaluateDiscreteStates",
+            "evaluation of discrete states (providesEvaluateDiscreteStates=false)",
+        ),
+        (
+            "fmi3GetNumberOfVariableDependencies",
+            NO_PER_ELEMENT_DEPENDENCIES,
+        ),
+        ("fmi3GetVariableDependencies", NO_PER_ELEMENT_DEPENDENCIES),
+        (
+            "fmi3EnterConfigurationMode",
+            "configuration mode (the FMU has no structural parameters)",
+        ),
+        (
+            "fmi3ExitConfigurationMode",
+            "configuration mode (the FMU has no structural parameters)",
+        ),
+        ("fmi3ActivateModelPartition", "Scheduled Execution"),
+    ];
+    let mut i = 0;
+    while i < REASONS.len() {
+        if str_eq(REASONS[i].0, name) {
+            return REASONS[i].1;
+        }
+        i += 1;
+    }
+    // Whole families: clocks, and Model Exchange (this layer exports Co-Simulation only).
+    if starts_with(name, "fmi3GetInterval")
+        || starts_with(name, "fmi3SetInterval")
+        || starts_with(name, "fmi3GetShift")
+        || starts_with(name, "fmi3SetShift")
+    {
+        return "clocks (the FMU has none)";
+    }
+    const MODEL_EXCHANGE: &[&str] = &[
+        "EnterEventMode",
+        "NewDiscreteStates",
+        "EnterContinuousTimeMode",
+        "CompletedIntegratorStep",
+        "SetTime",
+        "SetContinuousStates",
+        "GetDerivatives",
+        "GetContinuousStateDerivatives",
+        "GetEventIndicators",
+        "GetContinuousStates",
+        "GetNominalsOfContinuousStates",
+        "GetNumberOfEventIndicators",
+        "GetNumberOfContinuousStates",
+    ];
+    let mut j = 0;
+    while j < MODEL_EXCHANGE.len() {
+        if ends_with(name, MODEL_EXCHANGE[j]) && name.len() == MODEL_EXCHANGE[j].len() + 4 {
+            return "Model Exchange";
+        }
+        j += 1;
+    }
+    panic!("an FMI function falls to the unsupported arm without a reason")
+}
+
+/// What fmi3GetNumberOfVariableDependencies / fmi3GetVariableDependencies answer: the FMU
+/// declares `providesPerElementDependencies="false"`, so, as the Reference FMUs do, they
+/// return fmi3Error; the dependencies are in `modelDescription.xml` (`<ModelStructure>`).
+pub const NO_PER_ELEMENT_DEPENDENCIES: &str =
+    "per-element dependencies at run time (providesPerElementDependencies = false; the \
+     dependencies are declared in modelDescription.xml <ModelStructure>)";
+
+const fn str_eq(a: &str, b: &str) -> bool {
+    a.len() == b.len() && starts_with(a, b)
+}
+
+const fn starts_with(s: &str, prefix: &str) -> bool {
+    let (s, p) = (s.as_bytes(), prefix.as_bytes());
+    if p.len() > s.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < p.len() {
+        if s[i] != p[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+const fn ends_with(s: &str, suffix: &str) -> bool {
+    let (s, p) = (s.as_bytes(), suffix.as_bytes());
+    if p.len() > s.len() {
+        return false;
+    }
+    let (off, mut i) = (s.len() - p.len(), 0);
+    while i < p.len() {
+        if s[off + i] != p[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+/// The type name in a typed getter's or setter's name: `fmi3GetUInt16` → `UInt16`.
+#[must_use]
+pub const fn accessor_type(name: &'static str) -> &'static str {
+    let b = name.as_bytes();
+    // "fmi3Get" / "fmi3Set" are 7 bytes, ASCII.
+    match std::str::from_utf8(b.split_at(7).1) {
+        Ok(t) => t,
+        Err(_) => name,
+    }
+}
+
+/// Defines the `#[no_mangle]` functions of one standard's list for model `$M`.
+///
+/// Each argument reaches [`__fmi_body!`](crate::__fmi_body) twice, `name name`: the first
+/// copy lets an arm select by the standard's parameter names, the second is the binding
+/// itself (a name written in that macro would not see the parameter, by hygiene).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __export_functions {
+    ([$v:ident, $M:ty, $spec:path]
+     $( $name:ident : $fty:ident ( $($arg:ident : $ty:ty),* $(,)? ) $(-> $ret:ty)? ; )*) => {
+        const _: () = {
+            #[allow(unused_imports)]
+            use $crate::abi::$v::*;
+            $(
+                #[no_mangle]
+                #[allow(unused_variables, clippy::too_many_arguments)]
+                pub unsafe extern "C" fn $name($($arg: $ty),*) $(-> $ret)? {
+                    $crate::__fmi_body!($name, $M, $spec, ($($arg $arg),*))
+                }
+            )*
+        };
+    };
+}
+
+/// The body of each exported function, by name or by the standard's parameter names.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi_body {
+    // ---------------------------------------------------------------- FMI 2.0
+    (fmi2GetTypesPlatform, $M:ty, $s:path, ()) => { c"default".as_ptr() };
+    (fmi2GetVersion, $M:ty, $s:path, ()) => { c"2.0".as_ptr() };
+    (fmi2SetDebugLogging, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi2::set_debug_logging::<$M>($($a),*)
+    };
+    (fmi2Instantiate, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi2::instantiate::<$M>($s, $($a),*)
+    };
+    (fmi2SetupExperiment, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi2::setup_experiment::<$M>($($a),*)
+    };
+    (fmi2EnterInitializationMode, $M:ty, $s:path, ($k:ident $c:ident)) => {
+        $crate::fmi2::enter_initialization_mode::<$M>($c)
+    };
+    (fmi2GetReal, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi2::get_real::<$M>($($a),*)
+    };
+    (fmi2GetInteger, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi2::get_integer::<$M>($($a),*)
+    };
+    (fmi2GetBoolean, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi2::get_boolean::<$M>($($a),*)
+    };
+    (fmi2GetString, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi2::get_string::<$M>($($a),*)
+    };
+    (fmi2SetReal, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi2::set_real::<$M>($($a),*)
+    };
+    (fmi2SetInteger, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi2::set_integer::<$M>($($a),*)
+    };
+    (fmi2SetBoolean, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi2::set_boolean::<$M>($($a),*)
+    };
+    (fmi2SetString, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi2::set_string::<$M>($($a),*)
+    };
+    (fmi2DoStep, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi2::do_step::<$M>($($a),*)
+    };
+    (fmi2CancelStep, $M:ty, $s:path, ($k:ident $c:ident)) => {
+        $crate::fmi2::cancel_step::<$M>($c)
+    };
+    (fmi2GetRealStatus, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi2::get_real_status::<$M>($($a),*)
+    };
+    (fmi2GetBooleanStatus, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi2::get_boolean_status::<$M>($($a),*)
+    };
+    // fmi2GetStatus, fmi2GetIntegerStatus, fmi2GetStringStatus: no such status exists here.
+    ($name:ident, $M:ty, $s:path, ($kc:ident $c:ident, s $k:ident, value $v:ident)) => {
+        $crate::fmi2::get_status_unavailable::<$M>($c, $crate::api_fn!(@ident $name))
+    };
+    // ---------------------------------------------------------------- FMI 3.0
+    (fmi3GetVersion, $M:ty, $s:path, ()) => { c"3.0".as_ptr() };
+    (fmi3SetDebugLogging, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi3::set_debug_logging::<$M>($($a),*)
+    };
+    (fmi3InstantiateCoSimulation, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi3::instantiate_co_simulation::<$M>($s, $($a),*)
+    };
+    // Model Exchange and Scheduled Execution: refused through the callback given.
+    ($name:ident, $M:ty, $s:path, ($k1:ident $a1:ident, $k2:ident $a2:ident,
+        $k3:ident $a3:ident, $k4:ident $a4:ident, $k5:ident $a5:ident,
+        instanceEnvironment $env:ident, logMessage $log:ident $(, $k:ident $a:ident)*)) => {
+        $crate::fmi3::instantiate_unsupported($crate::api_fn!(@ident $name), $env, $log)
+    };
+    (fmi3EnterInitializationMode, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi3::enter_initialization_mode::<$M>($($a),*)
+    };
+    (fmi3GetFloat64, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi3::get_float64::<$M>($($a),*)
+    };
+    (fmi3GetInt32, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi3::get_int32::<$M>($($a),*)
+    };
+    (fmi3GetBoolean, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi3::get_boolean::<$M>($($a),*)
+    };
+    (fmi3GetString, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi3::get_string::<$M>($($a),*)
+    };
+    (fmi3SetFloat64, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi3::set_float64::<$M>($($a),*)
+    };
+    (fmi3SetInt32, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi3::set_int32::<$M>($($a),*)
+    };
+    (fmi3SetBoolean, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi3::set_boolean::<$M>($($a),*)
+    };
+    (fmi3SetString, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi3::set_string::<$M>($($a),*)
+    };
+    // The other types (Float32, Int8 … UInt64, Binary, Clock): no variable has them.
+    ($name:ident, $M:ty, $s:path, ($kc:ident $c:ident, valueReferences $vr:ident,
+        nValueReferences $n:ident $(, valueSizes $z:ident)?, values $v:ident, nValues $nv:ident)) => {
+        $crate::fmi3::no_such_type::<$M>($c, $vr, $n, Some($nv), $crate::api_fn!(@ident $name),
+            const { $crate::export::accessor_type(stringify!($name)) })
+    };
+    ($name:ident, $M:ty, $s:path, ($kc:ident $c:ident, valueReferences $vr:ident,
+        nValueReferences $n:ident, values $v:ident)) => {
+        $crate::fmi3::no_such_type::<$M>($c, $vr, $n, None, $crate::api_fn!(@ident $name), "Clock")
+    };
+    (fmi3EnterStepMode, $M:ty, $s:path, ($k:ident $c:ident)) => {
+        $crate::fmi3::enter_step_mode::<$M>($c)
+    };
+    (fmi3DoStep, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
+        $crate::fmi3::do_step::<$M>($($a),*)
+    };
+    // ---------------------------------------------------------------- both standards
+    (fmi2FreeInstance, $M:ty, $s:path, ($k:ident $c:ident)) => { $crate::ffi::free_instance::<$M>($c) };
+    (fmi3FreeInstance, $M:ty, $s:path, ($k:ident $c:ident)) => { $crate::ffi::free_instance::<$M>($c) };
+    (fmi2ExitInitializationMode, $M:ty, $s:path, ($k:ident $c:ident)) => {
+        $crate::ffi::exit_initialization_mode::<$M>($c, $crate::api_fn!(@ident fmi2ExitInitializationMode))
+    };
+    (fmi3ExitInitializationMode, $M:ty, $s:path, ($k:ident $c:ident)) => {
+        $crate::ffi::exit_initialization_mode::<$M>($c, $crate::api_fn!(@ident fmi3ExitInitializationMode))
+    };
+    (fmi2Terminate, $M:ty, $s:path, ($k:ident $c:ident)) => {
+        $crate::ffi::terminate::<$M>($c, $crate::api_fn!(@ident fmi2Terminate))
+    };
+    (fmi3Terminate, $M:ty, $s:path, ($k:ident $c:ident)) => {
+        $crate::ffi::terminate::<$M>($c, $crate::api_fn!(@ident fmi3Terminate))
+    };
+    (fmi2Reset, $M:ty, $s:path, ($k:ident $c:ident)) => {
+        $crate::ffi::reset::<$M>($c, $crate::api_fn!(@ident fmi2Reset))
+    };
+    (fmi3Reset, $M:ty, $s:path, ($k:ident $c:ident)) => {
+        $crate::ffi::reset::<$M>($c, $crate::api_fn!(@ident fmi3Reset))
+    };
+    (fmi2GetFMUstate, $M:ty, $s:path, ($kc:ident $c:ident, $k:ident $st:ident)) => {
+        $crate::state_calls::get_fmu_state::<$M>($c, $st, $crate::api_fn!(@ident fmi2GetFMUstate))
+    };
+    (fmi3GetFMUState, $M:ty, $s:path, ($kc:ident $c:ident, $k:ident $st:ident)) => {
+        $crate::state_calls::get_fmu_state::<$M>($c, $st, $crate::api_fn!(@ident fmi3GetFMUState))
+    };
+    (fmi2SetFMUstate, $M:ty, $s:path, ($kc:ident $c:ident, $k:ident $st:ident)) => {
+        $crate::state_calls::set_fmu_state::<$M>($c, $st, $crate::api_fn!(@ident fmi2SetFMUstate))
+    };
+    (fmi3SetFMUState, $M:ty, $s:path, ($kc:ident $c:ident, $k:ident $st:ident)) => {
+        $crate::state_calls::set_fmu_state::<$M>($c, $st, $crate::api_fn!(@ident fmi3SetFMUState))
+    };
+    (fmi2FreeFMUstate, $M:ty, $s:path, ($kc:ident $c:ident, $k:ident $st:ident)) => {
+        $crate::state_calls::free_fmu_state::<$M>($c, $st, $crate::api_fn!(@ident fmi2FreeFMUstate))
+    };
+    (fmi3FreeFMUState, $M:ty, $s:path, ($kc:ident $c:ident, $k:ident $st:ident)) => {
+        $crate::state_calls::free_fmu_state::<$M>($c, $st, $crate::api_fn!(@ident fmi3FreeFMUState))
+    };
+    ($name:ident, $M:ty, $s:path, ($kc:ident $c:ident, $k:ident $st:ident, size $z:ident)) => {
+        $crate::state_calls::serialized_size::<$M>($c, $st, $z, $crate::api_fn!(@ident $name))
+    };
+    ($name:ident, $M:ty, $s:path, ($kc:ident $c:ident, $k:ident $st:ident,
+        serializedState $b:ident, size $z:ident)) => {
+        $crate::state_calls::serialize::<$M>($c, $st, $b.cast(), $z, $crate::api_fn!(@ident $name))
+    };
+    ($name:ident, $M:ty, $s:path, ($kc:ident $c:ident, serializedState $b:ident,
+        size $z:ident, $k:ident $st:ident)) => {
+        $crate::state_calls::deserialize::<$M>($c, $b.cast(), $z, $st, $crate::api_fn!(@ident $name))
+    };
+    // Everything else: refused, with the reason.
+    ($name:ident, $M:ty, $s:path, ($kc:ident $c:ident $(, $k:ident $a:ident)*)) => {
+        $crate::ffi::unsupported_call::<$M>($c, $crate::api_fn!(@ident $name),
+            const { $crate::export::unsupported_reason(stringify!($name)) })
+    };
+}
