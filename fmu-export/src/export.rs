@@ -183,6 +183,66 @@ macro_rules! __export_functions {
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi_body {
+    // ---------------------------------------------------------------- both: values
+    (fmi2GetReal, $M:ty, $s:path, $args:tt) => {
+        $crate::__fmi_body!(@get fmi2GetReal, $M, $args, $crate::Instance::<$M>::get_real)
+    };
+    (fmi2GetInteger, $M:ty, $s:path, $args:tt) => {
+        $crate::__fmi_body!(@get fmi2GetInteger, $M, $args, $crate::Instance::<$M>::get_int)
+    };
+    (fmi2GetBoolean, $M:ty, $s:path, $args:tt) => {
+        $crate::__fmi_body!(@get fmi2GetBoolean, $M, $args, $crate::value_calls::get_bool_fmi2::<$M>)
+    };
+    (fmi2GetString, $M:ty, $s:path, $args:tt) => {
+        $crate::__fmi_body!(@get fmi2GetString, $M, $args, $crate::Instance::<$M>::get_string)
+    };
+    (fmi2SetReal, $M:ty, $s:path, $args:tt) => {
+        $crate::__fmi_body!(@set fmi2SetReal, $M, $args, $crate::Instance::<$M>::set_real)
+    };
+    (fmi2SetInteger, $M:ty, $s:path, $args:tt) => {
+        $crate::__fmi_body!(@set fmi2SetInteger, $M, $args, $crate::Instance::<$M>::set_int)
+    };
+    (fmi2SetBoolean, $M:ty, $s:path, $args:tt) => {
+        $crate::__fmi_body!(@set fmi2SetBoolean, $M, $args, $crate::Instance::<$M>::set_bool::<$crate::abi::fmi2::fmi2Boolean>)
+    };
+    (fmi3GetFloat64, $M:ty, $s:path, $args:tt) => {
+        $crate::__fmi_body!(@get fmi3GetFloat64, $M, $args, $crate::Instance::<$M>::get_real)
+    };
+    (fmi3GetInt32, $M:ty, $s:path, $args:tt) => {
+        $crate::__fmi_body!(@get fmi3GetInt32, $M, $args, $crate::Instance::<$M>::get_int)
+    };
+    (fmi3GetBoolean, $M:ty, $s:path, $args:tt) => {
+        $crate::__fmi_body!(@get fmi3GetBoolean, $M, $args, $crate::value_calls::get_bool_fmi3::<$M>)
+    };
+    (fmi3GetString, $M:ty, $s:path, $args:tt) => {
+        $crate::__fmi_body!(@get fmi3GetString, $M, $args, $crate::Instance::<$M>::get_string)
+    };
+    (fmi3SetFloat64, $M:ty, $s:path, $args:tt) => {
+        $crate::__fmi_body!(@set fmi3SetFloat64, $M, $args, $crate::Instance::<$M>::set_real)
+    };
+    (fmi3SetInt32, $M:ty, $s:path, $args:tt) => {
+        $crate::__fmi_body!(@set fmi3SetInt32, $M, $args, $crate::Instance::<$M>::set_int)
+    };
+    (fmi3SetBoolean, $M:ty, $s:path, $args:tt) => {
+        $crate::__fmi_body!(@set fmi3SetBoolean, $M, $args, $crate::value_calls::set_bool_bytes::<$M>)
+    };
+    (fmi2SetString, $M:ty, $s:path, ($kc:ident $c:ident, $k1:ident $vr:ident, $k2:ident $n:ident, $k3:ident $v:ident)) => {
+        $crate::value_calls::set_strings::<$M>($c, $crate::api_fn!(@ident fmi2SetString), $vr, $n, $v, None)
+    };
+    (fmi3SetString, $M:ty, $s:path, ($kc:ident $c:ident, $k1:ident $vr:ident, $k2:ident $n:ident, $k3:ident $v:ident, $k4:ident $nv:ident)) => {
+        $crate::value_calls::set_strings::<$M>($c, $crate::api_fn!(@ident fmi3SetString), $vr, $n, $v, Some($nv))
+    };
+    // FMI 2.0 has one count, FMI 3.0 adds nValues.
+    (@get $name:ident, $M:ty, ($kc:ident $c:ident, $k1:ident $vr:ident, $k2:ident $n:ident, $k3:ident $v:ident $(, $k4:ident $nv:ident)?), $read:expr) => {
+        $crate::value_calls::get::<$M, _>($c, $crate::api_fn!(@ident $name), $vr, $n, $v,
+            $crate::__fmi_body!(@count $($nv)?), $read)
+    };
+    (@set $name:ident, $M:ty, ($kc:ident $c:ident, $k1:ident $vr:ident, $k2:ident $n:ident, $k3:ident $v:ident $(, $k4:ident $nv:ident)?), $write:expr) => {
+        $crate::value_calls::set::<$M, _>($c, $crate::api_fn!(@ident $name), $vr, $n, $v.cast(),
+            $crate::__fmi_body!(@count $($nv)?), $write)
+    };
+    (@count $nv:ident) => { Some($nv) };
+    (@count) => { None };
     // ---------------------------------------------------------------- FMI 2.0
     (fmi2GetTypesPlatform, $M:ty, $s:path, ()) => { c"default".as_ptr() };
     (fmi2GetVersion, $M:ty, $s:path, ()) => { c"2.0".as_ptr() };
@@ -197,30 +257,6 @@ macro_rules! __fmi_body {
     };
     (fmi2EnterInitializationMode, $M:ty, $s:path, ($k:ident $c:ident)) => {
         $crate::fmi2::enter_initialization_mode::<$M>($c)
-    };
-    (fmi2GetReal, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
-        $crate::fmi2::get_real::<$M>($($a),*)
-    };
-    (fmi2GetInteger, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
-        $crate::fmi2::get_integer::<$M>($($a),*)
-    };
-    (fmi2GetBoolean, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
-        $crate::fmi2::get_boolean::<$M>($($a),*)
-    };
-    (fmi2GetString, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
-        $crate::fmi2::get_string::<$M>($($a),*)
-    };
-    (fmi2SetReal, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
-        $crate::fmi2::set_real::<$M>($($a),*)
-    };
-    (fmi2SetInteger, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
-        $crate::fmi2::set_integer::<$M>($($a),*)
-    };
-    (fmi2SetBoolean, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
-        $crate::fmi2::set_boolean::<$M>($($a),*)
-    };
-    (fmi2SetString, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
-        $crate::fmi2::set_string::<$M>($($a),*)
     };
     (fmi2DoStep, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
         $crate::fmi2::do_step::<$M>($($a),*)
@@ -254,30 +290,6 @@ macro_rules! __fmi_body {
     };
     (fmi3EnterInitializationMode, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
         $crate::fmi3::enter_initialization_mode::<$M>($($a),*)
-    };
-    (fmi3GetFloat64, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
-        $crate::fmi3::get_float64::<$M>($($a),*)
-    };
-    (fmi3GetInt32, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
-        $crate::fmi3::get_int32::<$M>($($a),*)
-    };
-    (fmi3GetBoolean, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
-        $crate::fmi3::get_boolean::<$M>($($a),*)
-    };
-    (fmi3GetString, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
-        $crate::fmi3::get_string::<$M>($($a),*)
-    };
-    (fmi3SetFloat64, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
-        $crate::fmi3::set_float64::<$M>($($a),*)
-    };
-    (fmi3SetInt32, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
-        $crate::fmi3::set_int32::<$M>($($a),*)
-    };
-    (fmi3SetBoolean, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
-        $crate::fmi3::set_boolean::<$M>($($a),*)
-    };
-    (fmi3SetString, $M:ty, $s:path, ($($k:ident $a:ident),*)) => {
-        $crate::fmi3::set_string::<$M>($($a),*)
     };
     // The other types (Float32, Int8 … UInt64, Binary, Clock): no variable has them.
     ($name:ident, $M:ty, $s:path, ($kc:ident $c:ident, valueReferences $vr:ident,

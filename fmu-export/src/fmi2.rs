@@ -2,7 +2,7 @@
 //! instantiates every function of `fmi2Functions.h` with these.
 
 use crate::api::ApiFn;
-use crate::ffi::{cstr, cstrs, guard, slice, slice_mut, Handle};
+use crate::ffi::{cstr, cstrs, guard, Handle};
 use crate::instance::{CallError, Instance};
 use crate::logger::{Logger, Sink, Status};
 use crate::model::Model;
@@ -98,110 +98,6 @@ pub unsafe fn setup_experiment<M: Model>(
 pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
     guard::<M>(c, crate::api_fn!("fmi2EnterInitializationMode"), |i| {
         i.enter_initialization_as_set_up()
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_real<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
-    n: usize,
-    v: *mut f64,
-) -> Fmi2Status {
-    guard::<M>(c, crate::api_fn!("fmi2GetReal"), |i| {
-        i.get_real(slice(vr, n, "vr")?, slice_mut(v, n, "value")?)
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_integer<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
-    n: usize,
-    v: *mut c_int,
-) -> Fmi2Status {
-    guard::<M>(c, crate::api_fn!("fmi2GetInteger"), |i| {
-        i.get_int(slice(vr, n, "vr")?, slice_mut(v, n, "value")?)
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_boolean<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
-    n: usize,
-    v: *mut c_int,
-) -> Fmi2Status {
-    guard::<M>(c, crate::api_fn!("fmi2GetBoolean"), |i| {
-        i.get_bool(slice(vr, n, "vr")?, slice_mut(v, n, "value")?, c_int::from)
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn get_string<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
-    n: usize,
-    v: *mut *const c_char,
-) -> Fmi2Status {
-    guard::<M>(c, crate::api_fn!("fmi2GetString"), |i| {
-        i.get_string(slice(vr, n, "vr")?, slice_mut(v, n, "value")?)
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn set_real<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
-    n: usize,
-    v: *const f64,
-) -> Fmi2Status {
-    guard::<M>(c, crate::api_fn!("fmi2SetReal"), |i| {
-        i.set_real(slice(vr, n, "vr")?, slice(v, n, "value")?)
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn set_integer<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
-    n: usize,
-    v: *const c_int,
-) -> Fmi2Status {
-    guard::<M>(c, crate::api_fn!("fmi2SetInteger"), |i| {
-        i.set_int(slice(vr, n, "vr")?, slice(v, n, "value")?)
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn set_boolean<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
-    n: usize,
-    v: *const c_int,
-) -> Fmi2Status {
-    guard::<M>(c, crate::api_fn!("fmi2SetBoolean"), |i| {
-        i.set_bool(slice(vr, n, "vr")?, slice(v, n, "value")?)
-    })
-}
-
-/// # Safety
-/// FMI 2.0 pointer rules.
-pub unsafe fn set_string<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
-    n: usize,
-    v: *const *const c_char,
-) -> Fmi2Status {
-    guard::<M>(c, crate::api_fn!("fmi2SetString"), |i| {
-        i.set_string(slice(vr, n, "vr")?, &cstrs(v, n, "value")?)
     })
 }
 

@@ -37,6 +37,8 @@ mod spec;
 mod state;
 pub mod state_calls;
 mod table;
+#[doc(hidden)]
+pub mod value_calls;
 mod values;
 
 pub use fmi_abi as abi;
