@@ -10,7 +10,8 @@
 //! description. No panic crosses the C ABI: it is caught, logged and makes the instance fatal.
 //!
 //! `export_fmu!(MyModel);` in a `cdylib` crate exports every function of `fmi2Functions.h`
-//! and `fmi3Functions.h`, plus `fmu_export_model_description(version)` (2 or 3), which the
+//! and `fmi3Functions.h` (generated from `fmi-abi`'s function lists by [`export`]: one body
+//! per behaviour, whatever the version), plus `fmu_export_model_description(version)` (2 or 3), which the
 //! bundler calls to write the XML files from the binary itself, and `fmu_export_api(&n)`, the
 //! layer's function list with the states each call is allowed in ([`api`]), from which the
 //! misuse tests generate their cases.
@@ -24,6 +25,13 @@
 //! (FMI 2.0 error, FMI 3.0 Terminated). The description lives as long as an instance does
 //! ([`SpecCell`]): loading and unloading the library leaks nothing.
 
+//!
+//! Layer: above `fmi-abi` and `model-description`, the only workspace crates it imports; every
+//! FMU crate and nothing else imports it. Modules, top-down: `export` (the generated C
+//! functions) → `fmi2`, `fmi3` (what differs between the versions: instantiation, set-up,
+//! stepping, status) → `value_calls`, `state_calls`, `ffi` (what both share: get/set, FMU
+//! state, the call guard) → `instance` (state machines and checks) → `api`, `logger`, `spec`,
+//! `table`, `values`, `state`, `model`.
 pub mod api;
 #[doc(hidden)]
 pub mod export;

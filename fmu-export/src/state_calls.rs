@@ -1,6 +1,6 @@
 //! The FMU-state calls, the same in FMI 2.0 and 3.0 (`fmi2GetFMUstate` / `fmi3GetFMUState`
 //! and the serialization functions): a state is a boxed [`Snapshot`] behind the importer's
-//! pointer, serialized with the layer's versioned format ([`crate::state`]).
+//! pointer, serialized with the layer's versioned format (module `state`).
 
 use crate::api::ApiFn;
 use crate::ffi::guard;
