@@ -12,10 +12,8 @@
 
 use nalgebra::Vector3;
 
+pub use crate::hexagon::LEG_COUNT;
 use crate::params::{ParamError, PlatformParams};
-
-/// Number of legs.
-pub const LEG_COUNT: usize = 6;
 
 /// Joint positions and nominal configuration, computed once from the parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,15 +38,7 @@ impl Geometry {
     /// Joint angles (base, top) of leg `i`, rad, counter-clockwise about +z from +x.
     #[must_use]
     pub fn joint_angles(p: &PlatformParams, leg: usize) -> (f64, f64) {
-        let k = (leg / 2) as f64;
-        let deg120 = 2.0 * std::f64::consts::FRAC_PI_3;
-        let deg60 = std::f64::consts::FRAC_PI_3;
-        let (gb, gp) = (p.base_pair_half_angle, p.top_pair_half_angle);
-        if leg % 2 == 0 {
-            (k * deg120 + gb, k * deg120 + deg60 - gp)
-        } else {
-            (k * deg120 + deg120 - gb, k * deg120 + deg60 + gp)
-        }
+        p.hexagon().joint_angles(leg)
     }
 
     pub(crate) fn from_params_unchecked(p: &PlatformParams) -> Self {
@@ -76,14 +66,5 @@ impl Geometry {
             nominal_com,
             nominal_lengths,
         }
-    }
-
-    /// Nominal length of leg 0 (all legs are equal by symmetry), m. Used by validation.
-    #[must_use]
-    pub(crate) fn nominal_leg_length_of(p: &PlatformParams) -> f64 {
-        let (ab, ap) = Self::joint_angles(p, 0);
-        let dx = p.top_joint_radius * ap.cos() - p.base_joint_radius * ab.cos();
-        let dy = p.top_joint_radius * ap.sin() - p.base_joint_radius * ab.sin();
-        (dx * dx + dy * dy + p.height * p.height).sqrt()
     }
 }

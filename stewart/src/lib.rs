@@ -5,6 +5,7 @@
 //!
 //! * [`params`]: the plant parameters under their interface names, defaults and validation;
 //! * [`geometry`]: the 6-6 joint layout (`docs/parameters.md`);
+//! * [`hexagon`]: the layout's joint angles and nominal leg length as plain numbers;
 //! * [`kinematics`]: leg vectors, lengths, directions, H_p and H_b (eqs. 2–7) at the current poses;
 //! * [`leg_force`]: the axial force law (eq. 8), elastic legs and end stops;
 //! * [`leg_inertia`]: the optional leg masses (eqs. 13–17, re-derived from the kinetic energy);
@@ -28,6 +29,7 @@ pub mod dynamics;
 #[cfg(feature = "fmi")]
 pub mod fmi;
 pub mod geometry;
+pub mod hexagon;
 pub mod kinematics;
 pub mod leg_force;
 pub mod leg_inertia;

@@ -8,6 +8,8 @@ use std::fmt;
 
 use nalgebra::Vector3;
 
+use crate::hexagon::Hexagon;
+
 /// Length of each leg part used for its rod-like transverse inertia `m·L²/12` (`docs/parameters.md`:
 /// "rod-like transverse inertia m·(0.08 m)²/12"). Not an interface parameter, hence a constant.
 pub const LEG_PART_LENGTH: f64 = 0.08;
@@ -192,6 +194,18 @@ impl PlatformParams {
         Vector3::new(self.gravity_x, self.gravity_y, self.gravity_z)
     }
 
+    /// The five layout numbers of the joint hexagon.
+    #[must_use]
+    pub fn hexagon(&self) -> Hexagon {
+        Hexagon {
+            base_joint_radius: self.base_joint_radius,
+            top_joint_radius: self.top_joint_radius,
+            base_pair_half_angle: self.base_pair_half_angle,
+            top_pair_half_angle: self.top_pair_half_angle,
+            height: self.height,
+        }
+    }
+
     /// `true` when the legs carry mass (the leg-inertia terms of eqs. 13–17 are active).
     #[must_use]
     pub fn has_leg_masses(&self) -> bool {
@@ -355,7 +369,7 @@ impl PlatformParams {
                 ));
             }
         }
-        let l0 = crate::geometry::Geometry::nominal_leg_length_of(self);
+        let l0 = self.hexagon().nominal_leg_length();
         if l0.is_nan() || l0 <= 0.0 {
             return Err(ParamError::new(
                 "height",
