@@ -22,8 +22,8 @@ use std::path::{Path, PathBuf};
 use cosim::{Algorithm, SystemDescription};
 
 use crate::octave::{iss_limit_micro_g, third_octave_rms, MICRO_G};
+use crate::options::{Backend, Options};
 use crate::parallel;
-use crate::report::{Backend, Options};
 
 /// Payload of the example (the paper's maglev platform): mass, inertia in P, nominal centre of
 /// mass above O's origin.
@@ -460,7 +460,7 @@ impl BusStudy {
         };
         s.write_csv(&opts.out)?;
         let plots = if opts.plots {
-            s.plot(opts)
+            opts.run_plot_script("plot_bus_study.py")
         } else {
             Err("plots not requested".into())
         };
@@ -507,20 +507,6 @@ impl BusStudy {
             }
         }
         Ok(())
-    }
-
-    fn plot(&self, opts: &Options) -> Result<(), String> {
-        let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("plot_bus_study.py");
-        let st = std::process::Command::new(&opts.python)
-            .arg(&script)
-            .arg(&opts.out)
-            .status()
-            .map_err(|e| format!("{}: {e}", opts.python.display()))?;
-        if st.success() {
-            Ok(())
-        } else {
-            Err(format!("{} exited with {st}", script.display()))
-        }
     }
 
     /// Bands where the one-way level is within 60 dB of its peak: the largest two-way/one-way

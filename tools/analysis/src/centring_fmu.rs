@@ -1,40 +1,22 @@
 //! The centred LADRC on the **built FMUs** (`StewartPlatform` + `LadrcController` with
 //! `centring_*` set and `leg_length_1…6` wired from the plant), Gauss–Seidel at h = T like
 //! [`crate::fmu_loop::FmuLoop`], and the swept sine that checks the exact centred
-//! transmissibility of [`crate::centring`] on them.
+//! transmissibility of [`crate::centred_model`] on them.
 
 use std::path::Path;
 use std::sync::Arc;
 
-use cosim::{Fmu, Instance, LogLevel};
+use cosim::{Fmu, Instance};
 use fmu_controller::CentringParams;
 
-use crate::centring::{ladrc_params, CentredModel};
+use crate::centred_model::{ladrc_params, CentredModel};
 use crate::config::{Case, Control, Platform};
 use crate::fit::SineFit;
-use crate::fmu_loop::{controller_parameters, plant_parameters};
+use crate::fmu_loop::{
+    base_input_names, base_inputs, controller_parameters, instantiate_pair, names,
+    plant_parameters, set_params, vrs, ACCS, DOFS, LEGS,
+};
 use crate::sim::{ramped_sine, BaseSample, ClosedLoop, InputFn, RecordFn, StepRecord};
-
-fn vrs(fmu: &Fmu, names: &[String]) -> Result<Vec<u32>, String> {
-    names
-        .iter()
-        .map(|n| {
-            fmu.variable(n)
-                .map(|v| v.value_reference)
-                .ok_or_else(|| format!("{}: no variable `{n}`", fmu.file))
-        })
-        .collect()
-}
-
-fn names(prefix: &str, suffixes: &[&str]) -> Vec<String> {
-    suffixes.iter().map(|s| format!("{prefix}{s}")).collect()
-}
-
-const DOFS: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
-const VELS: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
-const ACCS: [&str; 6] = ["ax", "ay", "az", "dwx", "dwy", "dwz"];
-const EXTS: [&str; 6] = ["fx", "fy", "fz", "tx", "ty", "tz"];
-const LEGS: [&str; 6] = ["1", "2", "3", "4", "5", "6"];
 
 /// The maglev plant FMU and the LADRC FMU with centring, from one directory.
 pub struct CentredFmuLoop {
@@ -58,10 +40,7 @@ impl CentredFmuLoop {
     pub fn new(dir: &Path, centring: CentringParams) -> Result<Self, String> {
         let plant = Fmu::load(dir.join("StewartPlatform.fmu")).map_err(|e| e.to_string())?;
         let ctrl = Fmu::load(dir.join("LadrcController.fmu")).map_err(|e| e.to_string())?;
-        let mut base = names("base_", &DOFS);
-        base.extend(names("base_", &VELS));
-        base.extend(names("base_", &ACCS));
-        base.extend(names("ext_", &EXTS));
+        let base = base_input_names();
         let case = Case::new(Platform::Maglev, Control::PAPER_LADRC);
         let geometry =
             stewart::Geometry::new(&case.platform.params()).map_err(|e| e.to_string())?;
@@ -83,41 +62,26 @@ impl CentredFmuLoop {
     }
 
     fn instantiate(&self) -> Result<(Instance, Instance), String> {
-        let e = |e: cosim::Error| e.to_string();
-        let mut p = Instance::new(&self.plant, "plant", LogLevel::Quiet).map_err(e)?;
-        let mut c = Instance::new(&self.ctrl, "controller", LogLevel::Quiet).map_err(e)?;
-        let set = |i: &mut Instance, f: &Fmu, vals: &[(&str, f64)]| -> Result<(), String> {
-            for (n, v) in vals {
-                if let Some(var) = f.variable(n) {
-                    i.set_real(&[var.value_reference], &[*v])
-                        .map_err(|e| e.to_string())?;
+        instantiate_pair(&self.plant, &self.ctrl, |p, c| {
+            let pp = plant_parameters(&self.case);
+            set_params(p, &self.plant, &pp, false)?;
+            set_params(c, &self.ctrl, &pp, false)?;
+            set_params(c, &self.ctrl, &controller_parameters(&self.case), false)?;
+            let cp = [
+                ("centring_bandwidth", self.centring.bandwidth),
+                ("centring_order", f64::from(self.centring.order)),
+                ("centring_damping", self.centring.damping),
+            ];
+            for (n, _) in &cp {
+                if self.ctrl.variable(n).is_none() {
+                    return Err(format!(
+                        "{}: no parameter `{n}` (rebuild the FMUs)",
+                        self.ctrl.file
+                    ));
                 }
             }
-            Ok(())
-        };
-        let pp = plant_parameters(&self.case);
-        set(&mut p, &self.plant, &pp)?;
-        set(&mut c, &self.ctrl, &pp)?;
-        set(&mut c, &self.ctrl, &controller_parameters(&self.case))?;
-        let cp = [
-            ("centring_bandwidth", self.centring.bandwidth),
-            ("centring_order", f64::from(self.centring.order)),
-            ("centring_damping", self.centring.damping),
-        ];
-        for (n, _) in &cp {
-            if self.ctrl.variable(n).is_none() {
-                return Err(format!(
-                    "{}: no parameter `{n}` (rebuild the FMUs)",
-                    self.ctrl.file
-                ));
-            }
-        }
-        set(&mut c, &self.ctrl, &cp)?;
-        for i in [&mut p, &mut c] {
-            i.enter_initialization_mode(None, 0.0, None).map_err(e)?;
-            i.exit_initialization_mode().map_err(e)?;
-        }
-        Ok((p, c))
+            set_params(c, &self.ctrl, &cp, false)
+        })
     }
 }
 
@@ -144,11 +108,7 @@ impl ClosedLoop for CentredFmuLoop {
             ([0.0; 24], [0.0; 6], [0.0; 6], [0.0; 6], [0.0; 6]);
         for k in 0..n {
             let t = k as f64 * h;
-            let b: BaseSample = input(k, t);
-            base[0..6].copy_from_slice(&b.pose);
-            base[6..12].copy_from_slice(&b.vel);
-            base[12..18].copy_from_slice(&b.acc);
-            base[18..24].copy_from_slice(&b.ext);
+            base_inputs(&input(k, t), &mut base);
             p.set_real(&self.p_base, &base).map_err(e)?;
             p.get_real(&self.p_pose, &mut pose).map_err(e)?;
             p.get_real(&self.p_len, &mut len).map_err(e)?;

@@ -112,60 +112,94 @@ impl DiscreteController {
         let template = law.state();
         let make = |v: &[f64]| -> LadrcState {
             let mut s = template;
-            for i in 0..6 {
-                s.channels[i] = EsoState {
-                    predicted: [v[4 * i], v[4 * i + 1], v[4 * i + 2]],
-                    y_held: v[4 * i + 3],
-                    gain,
-                };
-            }
+            set_observer(&mut s, gain, v);
             s
         };
-        let read = |s: &LadrcState| -> [f64; CTRL_DIM] {
-            let mut v = [0.0; CTRL_DIM];
-            for i in 0..6 {
-                let ch = &s.channels[i];
-                v[4 * i..4 * i + 3].copy_from_slice(&ch.predicted);
-                v[4 * i + 3] = ch.y_held;
-            }
+        let read = |s: &LadrcState| -> Vec<f64> {
+            let mut v = vec![0.0; CTRL_DIM];
+            read_observer(s, &mut v);
             v
         };
-        let mut a = DMatrix::zeros(CTRL_DIM, CTRL_DIM);
-        let mut b = DMatrix::zeros(CTRL_DIM, 6);
-        let mut cm = DMatrix::zeros(6, CTRL_DIM);
-        let mut d = DMatrix::zeros(6, 6);
-        let zero_in = CInputs::default();
-        for j in 0..CTRL_DIM {
-            let mut v = [0.0; CTRL_DIM];
-            v[j] = 1.0;
-            law.restore(&make(&v)).map_err(|e| e.to_string())?;
-            let s = law.evaluate(&zero_in);
-            law.advance(&zero_in, &s);
-            let next = read(&law.state());
-            for r in 0..6 {
-                cm[(r, j)] = s.forces[r];
-            }
-            for r in 0..CTRL_DIM {
-                a[(r, j)] = next[r];
-            }
-        }
-        for j in 0..6 {
-            law.restore(&make(&[0.0; CTRL_DIM]))
-                .map_err(|e| e.to_string())?;
-            let mut inp = CInputs::default();
-            inp.pose[j] = 1.0;
-            let s = law.evaluate(&inp);
-            law.advance(&inp, &s);
-            let next = read(&law.state());
-            for r in 0..6 {
-                d[(r, j)] = s.forces[r];
-            }
-            for r in 0..CTRL_DIM {
-                b[(r, j)] = next[r];
-            }
-        }
+        let [a, b, cm, d] = probe_law(
+            &mut law,
+            (CTRL_DIM, 6),
+            make,
+            read,
+            &CInputs::default(),
+            |inp, j| inp.pose[j] = 1.0,
+        )?;
         Ok(Self { a, b, c: cm, d })
     }
+}
+
+/// Sets the observer words of `s`'s six channels from `v[0..24]` (per channel the three
+/// predicted states, then the held measurement), with measurement gain `gain`.
+pub(crate) fn set_observer(s: &mut LadrcState, gain: [f64; 3], v: &[f64]) {
+    for i in 0..6 {
+        s.channels[i] = EsoState {
+            predicted: [v[4 * i], v[4 * i + 1], v[4 * i + 2]],
+            y_held: v[4 * i + 3],
+            gain,
+        };
+    }
+}
+
+/// Reads the observer words of `s` into `v[0..24]`, in the order of [`set_observer`].
+pub(crate) fn read_observer(s: &LadrcState, v: &mut [f64]) {
+    for i in 0..6 {
+        let ch = &s.channels[i];
+        v[4 * i..4 * i + 3].copy_from_slice(&ch.predicted);
+        v[4 * i + 3] = ch.y_held;
+    }
+}
+
+/// `[A, B, C, D]` of a LADRC law that is linear between saturations, by unit probes of one
+/// `evaluate` + `advance` each: column j of A and C from the state `make(e_j)` under the inputs
+/// `base`, column j of B and D from `make(0)` under `base` with input j set by `unit(_, j)`.
+/// `dims` = (state words, inputs); `read` gives the state words after the step.
+pub(crate) fn probe_law(
+    law: &mut fmu_controller::Ladrc,
+    dims: (usize, usize),
+    make: impl Fn(&[f64]) -> LadrcState,
+    read: impl Fn(&LadrcState) -> Vec<f64>,
+    base: &CInputs,
+    unit: impl Fn(&mut CInputs, usize),
+) -> Result<[DMatrix<f64>; 4], String> {
+    let (nx, nu) = dims;
+    let mut a = DMatrix::zeros(nx, nx);
+    let mut b = DMatrix::zeros(nx, nu);
+    let mut cm = DMatrix::zeros(6, nx);
+    let mut d = DMatrix::zeros(6, nu);
+    let zero = vec![0.0; nx];
+    for j in 0..nx {
+        let mut v = zero.clone();
+        v[j] = 1.0;
+        law.restore(&make(&v)).map_err(|e| e.to_string())?;
+        let s = law.evaluate(base);
+        law.advance(base, &s);
+        let next = read(&law.state());
+        for r in 0..6 {
+            cm[(r, j)] = s.forces[r];
+        }
+        for r in 0..nx {
+            a[(r, j)] = next[r];
+        }
+    }
+    for j in 0..nu {
+        law.restore(&make(&zero)).map_err(|e| e.to_string())?;
+        let mut inp = *base;
+        unit(&mut inp, j);
+        let s = law.evaluate(&inp);
+        law.advance(&inp, &s);
+        let next = read(&law.state());
+        for r in 0..6 {
+            d[(r, j)] = s.forces[r];
+        }
+        for r in 0..nx {
+            b[(r, j)] = next[r];
+        }
+    }
+    Ok([a, b, cm, d])
 }
 
 /// The sampled-data loop of one [`Case`] (module docs).

@@ -96,21 +96,22 @@ fn vr(fmu: &Fmu, name: &str) -> Result<u32, String> {
         .ok_or_else(|| format!("{}: no variable `{name}`", fmu.file))
 }
 
-fn vrs(fmu: &Fmu, names: &[String]) -> Result<Vec<u32>, String> {
+pub(crate) fn vrs(fmu: &Fmu, names: &[String]) -> Result<Vec<u32>, String> {
     names.iter().map(|n| vr(fmu, n)).collect()
 }
 
-fn names(prefix: &str, suffixes: &[&str]) -> Vec<String> {
+pub(crate) fn names(prefix: &str, suffixes: &[&str]) -> Vec<String> {
     suffixes.iter().map(|s| format!("{prefix}{s}")).collect()
 }
 
-const DOFS: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
-const VELS: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
-const ACCS: [&str; 6] = ["ax", "ay", "az", "dwx", "dwy", "dwz"];
-const EXTS: [&str; 6] = ["fx", "fy", "fz", "tx", "ty", "tz"];
-const LEGS: [&str; 6] = ["1", "2", "3", "4", "5", "6"];
+pub(crate) const DOFS: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
+pub(crate) const VELS: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
+pub(crate) const ACCS: [&str; 6] = ["ax", "ay", "az", "dwx", "dwy", "dwz"];
+pub(crate) const EXTS: [&str; 6] = ["fx", "fy", "fz", "tx", "ty", "tz"];
+pub(crate) const LEGS: [&str; 6] = ["1", "2", "3", "4", "5", "6"];
 
-fn set_params(
+/// Sets `values` by name on `inst`; a name `fmu` lacks is an error if `required`, else skipped.
+pub(crate) fn set_params(
     inst: &mut Instance,
     fmu: &Fmu,
     values: &[(&str, f64)],
@@ -153,10 +154,7 @@ impl FmuLoop {
         let (pp, cp) = fmu_paths(dir, &case)?;
         let plant = Fmu::load(&pp).map_err(|e| e.to_string())?;
         let ctrl = Fmu::load(&cp).map_err(|e| e.to_string())?;
-        let mut base_names = names("base_", &DOFS);
-        base_names.extend(names("base_", &VELS));
-        base_names.extend(names("base_", &ACCS));
-        base_names.extend(names("ext_", &EXTS));
+        let base_names = base_input_names();
         let c_vel = if ctrl.variable("payload_vx").is_some() {
             vrs(&ctrl, &names("payload_", &VELS))?
         } else {
@@ -188,18 +186,48 @@ impl FmuLoop {
     }
 
     fn instantiate(&self) -> Result<(Instance, Instance), String> {
-        let e = |e: cosim::Error| e.to_string();
-        let mut p = Instance::new(&self.plant, "plant", LogLevel::Quiet).map_err(e)?;
-        let mut c = Instance::new(&self.ctrl, "controller", LogLevel::Quiet).map_err(e)?;
-        set_params(&mut p, &self.plant, &plant_parameters(&self.case), true)?;
-        set_params(&mut c, &self.ctrl, &plant_parameters(&self.case), false)?;
-        set_params(&mut c, &self.ctrl, &controller_parameters(&self.case), true)?;
-        for i in [&mut p, &mut c] {
-            i.enter_initialization_mode(None, 0.0, None).map_err(e)?;
-            i.exit_initialization_mode().map_err(e)?;
-        }
-        Ok((p, c))
+        instantiate_pair(&self.plant, &self.ctrl, |p, c| {
+            set_params(p, &self.plant, &plant_parameters(&self.case), true)?;
+            set_params(c, &self.ctrl, &plant_parameters(&self.case), false)?;
+            set_params(c, &self.ctrl, &controller_parameters(&self.case), true)
+        })
     }
+}
+
+/// Instantiates the plant and the controller (quiet), lets `set` set their parameters and takes
+/// both through initialization at t = 0.
+pub(crate) fn instantiate_pair(
+    plant: &Arc<Fmu>,
+    ctrl: &Arc<Fmu>,
+    set: impl FnOnce(&mut Instance, &mut Instance) -> Result<(), String>,
+) -> Result<(Instance, Instance), String> {
+    let e = |e: cosim::Error| e.to_string();
+    let mut p = Instance::new(plant, "plant", LogLevel::Quiet).map_err(e)?;
+    let mut c = Instance::new(ctrl, "controller", LogLevel::Quiet).map_err(e)?;
+    set(&mut p, &mut c)?;
+    for i in [&mut p, &mut c] {
+        i.enter_initialization_mode(None, 0.0, None).map_err(e)?;
+        i.exit_initialization_mode().map_err(e)?;
+    }
+    Ok((p, c))
+}
+
+/// The plant's base inputs of one sample in the order of the `base_*`/`ext_*` value references
+/// (pose, velocity, acceleration, external wrench).
+pub(crate) fn base_inputs(b: &BaseSample, base: &mut [f64; 24]) {
+    base[0..6].copy_from_slice(&b.pose);
+    base[6..12].copy_from_slice(&b.vel);
+    base[12..18].copy_from_slice(&b.acc);
+    base[18..24].copy_from_slice(&b.ext);
+}
+
+/// The names of the plant's base inputs, in the order [`base_inputs`] fills them.
+pub(crate) fn base_input_names() -> Vec<String> {
+    let mut base = names("base_", &DOFS);
+    base.extend(names("base_", &VELS));
+    base.extend(names("base_", &ACCS));
+    base.extend(names("ext_", &EXTS));
+    base
 }
 
 impl ClosedLoop for FmuLoop {
@@ -233,11 +261,7 @@ impl ClosedLoop for FmuLoop {
         p.reserve_scratch(6);
         for k in 0..n {
             let t = k as f64 * h;
-            let b: BaseSample = input(k, t);
-            base[0..6].copy_from_slice(&b.pose);
-            base[6..12].copy_from_slice(&b.vel);
-            base[12..18].copy_from_slice(&b.acc);
-            base[18..24].copy_from_slice(&b.ext);
+            base_inputs(&input(k, t), &mut base);
             p.set_real(&self.p_base, &base).map_err(e)?;
             p.get_real(&self.p_pose, &mut pose).map_err(e)?;
             if !self.c_pose.is_empty() {

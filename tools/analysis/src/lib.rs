@@ -33,6 +33,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod bus_study;
+pub mod centred_model;
 pub mod centring;
 pub mod centring_fmu;
 pub mod config;
@@ -43,6 +44,7 @@ pub mod linalg;
 pub mod metrics;
 pub mod noise;
 pub mod octave;
+pub mod options;
 pub mod parallel;
 pub mod report;
 pub mod scenarios;

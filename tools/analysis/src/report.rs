@@ -25,11 +25,12 @@ mod noise_study;
 
 use std::fmt::Write as _;
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 use crate::config::{Case, Platform};
 use crate::linalg::C64;
+pub use crate::options::{Backend, Options};
 use crate::parallel;
 use crate::sim::{ClosedLoop, CoreLoop};
 
@@ -39,32 +40,6 @@ use fig8::Fig8;
 use fig9::Fig9;
 use measured::MeasuredSweep;
 use noise_study::NoiseStudy;
-
-/// Which implementation runs the time-domain loops.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Backend {
-    /// The FMUs in this directory (FMI 2.0 builds), through the cosim FMU layer.
-    Fmu(PathBuf),
-    /// The Rust cores.
-    Cores,
-}
-
-/// Options of the report.
-#[derive(Debug, Clone)]
-pub struct Options {
-    /// Output folder.
-    pub out: PathBuf,
-    /// Backend of the measured sweep and of Fig. 9.
-    pub backend: Backend,
-    /// FMI 3.0 folder for the spot check (FMU backend only).
-    pub fmi3_dir: Option<PathBuf>,
-    /// Fewer points and shorter records (a smoke run, ~1 min).
-    pub quick: bool,
-    /// Run the plot script.
-    pub plots: bool,
-    /// Python interpreter for the plots.
-    pub python: PathBuf,
-}
 
 /// Timing of the report's sections.
 #[derive(Debug, Clone, Default)]
@@ -192,23 +167,13 @@ pub fn run(opts: &Options) -> Result<Summary, String> {
 }
 
 fn run_plots(opts: &Options) -> Result<(), String> {
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("plot_report.py");
     if !opts.python.is_file() {
         return Err(format!(
             "no Python interpreter at {} (run `bash tools/setup.sh`)",
             opts.python.display()
         ));
     }
-    let st = std::process::Command::new(&opts.python)
-        .arg(&script)
-        .arg(&opts.out)
-        .status()
-        .map_err(|e| format!("{}: {e}", opts.python.display()))?;
-    if st.success() {
-        Ok(())
-    } else {
-        Err(format!("{} exited with {st}", script.display()))
-    }
+    opts.run_plot_script("plot_report.py")
 }
 
 /// The whole `README.md` but its closing run section, in reading order.
