@@ -12,7 +12,7 @@ use stewart::linearize::input_index;
 use stewart::{linearize, OperatingPoint, PlatformParams};
 
 use crate::config::{Case, Control, Platform};
-use crate::exact::{probe_law, read_observer, set_observer, BaseHold};
+use crate::exact::{base_forcing, probe_law, read_observer, set_observer, BaseHold};
 use crate::linalg::{self, c, C64};
 
 /// Controller state words: 4 per observer channel, 3 filter states per DOF.
@@ -157,29 +157,7 @@ impl CentredModel {
     /// (0..3).
     #[must_use]
     pub fn response(&self, omega: f64, dof: usize, hold: BaseHold) -> Option<[C64; 6]> {
-        let b = &self.lin.b;
-        let bp = linalg::column(b, input_index::BASE_POSE + dof);
-        let bv = linalg::column(b, input_index::BASE_VEL + dof);
-        let ba = linalg::column(b, input_index::BASE_ACC + dof);
-        let jw = c(0.0, omega);
-        let g: DVector<C64> =
-            DVector::from_fn(12, |r, _| c(bp[r], 0.0) + jw * bv[r] + jw * jw * ba[r]);
-        let w: DVector<C64> = match hold {
-            BaseHold::Exact => {
-                let gm = DMatrix::from_column_slice(12, 1, g.as_slice());
-                linalg::column(
-                    &linalg::sinusoid_forcing(&self.lin.a, &gm, omega, self.period),
-                    0,
-                )
-            }
-            BaseHold::SecondOrder => {
-                let c1: DVector<C64> = DVector::from_fn(12, |r, _| jw * bp[r] + jw * jw * bv[r]);
-                let c2: DVector<C64> = DVector::from_fn(12, |r, _| jw * jw * bp[r] * 0.5);
-                linalg::to_complex(&self.gam[0]) * g
-                    + linalg::to_complex(&self.gam[1]) * c1
-                    + linalg::to_complex(&self.gam[2]) * c2
-            }
-        };
+        let w = base_forcing(&self.lin, &self.gam, self.period, omega, dof, hold);
         let n = self.acl.nrows();
         let z = c(0.0, omega * self.period).exp();
         let m = DMatrix::from_fn(n, n, |r, k| {

@@ -132,6 +132,40 @@ impl DiscreteController {
     }
 }
 
+/// Plant-state forcing over one sample of period `period` by the unit base motion `e^{jωt}`
+/// along `dof` (12-vector): exact, or through the second-order hold with the hold integrals
+/// `gam` of [`linalg::polynomial_hold_discretisation`].
+pub(crate) fn base_forcing(
+    lin: &LinearModel,
+    gam: &[DMatrix<f64>; 3],
+    period: f64,
+    omega: f64,
+    dof: usize,
+    hold: BaseHold,
+) -> DVector<C64> {
+    let b = &lin.b;
+    let bp = linalg::column(b, input_index::BASE_POSE + dof);
+    let bv = linalg::column(b, input_index::BASE_VEL + dof);
+    let ba = linalg::column(b, input_index::BASE_ACC + dof);
+    let jw = c(0.0, omega);
+    let g: DVector<C64> = DVector::from_fn(12, |r, _| c(bp[r], 0.0) + jw * bv[r] + jw * jw * ba[r]);
+    match hold {
+        BaseHold::Exact => {
+            let gm = DMatrix::from_column_slice(12, 1, g.as_slice());
+            let w = linalg::sinusoid_forcing(&lin.a, &gm, omega, period);
+            linalg::column(&w, 0)
+        }
+        BaseHold::SecondOrder => {
+            let c1: DVector<C64> = DVector::from_fn(12, |r, _| jw * bp[r] + jw * jw * bv[r]);
+            let c2: DVector<C64> = DVector::from_fn(12, |r, _| jw * jw * bp[r] * 0.5);
+            let g0 = linalg::to_complex(&gam[0]);
+            let g1 = linalg::to_complex(&gam[1]);
+            let g2 = linalg::to_complex(&gam[2]);
+            g0 * g + g1 * c1 + g2 * c2
+        }
+    }
+}
+
 /// Sets the observer words of `s`'s six channels from `v[0..24]` (per channel the three
 /// predicted states, then the held measurement), with measurement gain `gain`.
 pub(crate) fn set_observer(s: &mut LadrcState, gain: [f64; 3], v: &[f64]) {
@@ -323,28 +357,7 @@ impl SampledDataModel {
 
     /// Base forcing over one sample for a unit base motion along `dof` (12-vector).
     fn forcing(&self, omega: f64, dof: usize, hold: BaseHold) -> DVector<C64> {
-        let b = &self.lin.b;
-        let bp = linalg::column(b, input_index::BASE_POSE + dof);
-        let bv = linalg::column(b, input_index::BASE_VEL + dof);
-        let ba = linalg::column(b, input_index::BASE_ACC + dof);
-        let jw = c(0.0, omega);
-        let g: DVector<C64> =
-            DVector::from_fn(12, |r, _| c(bp[r], 0.0) + jw * bv[r] + jw * jw * ba[r]);
-        match hold {
-            BaseHold::Exact => {
-                let gm = DMatrix::from_column_slice(12, 1, g.as_slice());
-                let w = linalg::sinusoid_forcing(&self.lin.a, &gm, omega, self.period);
-                linalg::column(&w, 0)
-            }
-            BaseHold::SecondOrder => {
-                let c1: DVector<C64> = DVector::from_fn(12, |r, _| jw * bp[r] + jw * jw * bv[r]);
-                let c2: DVector<C64> = DVector::from_fn(12, |r, _| jw * jw * bp[r] * 0.5);
-                let g0 = linalg::to_complex(&self.gam[0]);
-                let g1 = linalg::to_complex(&self.gam[1]);
-                let g2 = linalg::to_complex(&self.gam[2]);
-                g0 * g + g1 * c1 + g2 * c2
-            }
-        }
+        base_forcing(&self.lin, &self.gam, self.period, omega, dof, hold)
     }
 
     /// Steady-state response at the sampling instants to the base motion `e^{jωt}` along

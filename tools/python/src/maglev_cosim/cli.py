@@ -9,67 +9,7 @@ from pathlib import Path
 from typing import List, Optional
 
 from . import paths
-
-
-def _kv(s: str, what: str):
-    if "=" not in s:
-        from .fmu import CosimError
-        raise CosimError("", what, f"'{s}' is not of the form NAME=VALUE")
-    a, b = s.split("=", 1)
-    return a.strip(), b.strip()
-
-
-def add_run_options(p: argparse.ArgumentParser, step_required: bool = True):
-    p.add_argument("--stop-time", type=float, help="stop time (default: the SSD's DefaultExperiment@stopTime)")
-    p.add_argument("--start-time", type=float, help="start time (default: DefaultExperiment@startTime, else 0)")
-    p.add_argument("--step", type=float, required=step_required, help="base communication step h")
-    p.add_argument("--algorithm", choices=["gauss-seidel", "jacobi"], default="gauss-seidel")
-    p.add_argument("--param", action="append", default=[], metavar="COMP.VAR=VALUE",
-                   help="parameter override (repeat); set after the SSV bindings")
-    p.add_argument("--record", action="append", default=[], metavar="COMP.VAR",
-                   help="variable to record (repeat); default: all outputs of all components")
-    p.add_argument("--output-interval", type=float, help="a multiple of the step (default: the step)")
-    p.add_argument("--input", help="CSV time series for unconnected inputs: header time,comp.var,...")
-    p.add_argument("--input-hold", action="store_true", help="zero-order hold for Real CSV inputs")
-    p.add_argument("--error-control", type=float, metavar="TOL",
-                   help="step doubling with FMU-state rollback (as the Rust master)")
-    p.add_argument("--component-step", action="append", default=[], metavar="COMP=H",
-                   help="a component's own communication step, a multiple of the base step")
-    p.add_argument("--resources", action="append", default=[], metavar="DIR",
-                   help="extra folder where sources are looked up by file name")
-    p.add_argument("--log", choices=["quiet", "warnings", "all"], default="warnings")
-    p.add_argument("--preload", action="append", default=[], metavar="LIB",
-                   help="shared library to load globally before the FMUs (repeat), as cosim's "
-                        "--preload; a pythonfmu FMU needs none (this process is Python, and "
-                        "cosim finds libpython itself)")
-
-
-def run_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="maglev_cosim run", add_help=False)
-    p.add_argument("system", nargs="?")
-    p.add_argument("--fmu", action="append", default=[])
-    p.add_argument("--output", "-o", required=True)
-    p.add_argument("--quiet", action="store_true")
-    add_run_options(p)
-    return p
-
-
-def options_from_args(ns):
-    from .fmu import CosimError
-    from .runner import Options, parse_f64
-    o = Options(start_time=ns.start_time, stop_time=ns.stop_time, step=ns.step,
-                algorithm=ns.algorithm, record=list(ns.record),
-                output_interval=ns.output_interval, input=ns.input, input_hold=ns.input_hold,
-                error_control=ns.error_control, log=ns.log)
-    for s in ns.param:
-        o.params.append(_kv(s, "--param"))
-    for s in ns.component_step:
-        k, v = _kv(s, "--component-step")
-        h = parse_f64(v)
-        if h is None:
-            raise CosimError("", "--component-step", f"'{v}' is not a number")
-        o.component_steps.append((k, h))
-    return o
+from .run_options import split_kv, add_run_options, options_from_args, preload, run_parser  # noqa: F401
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -191,19 +131,8 @@ def _run_args(ns) -> List[str]:
     return a
 
 
-def preload(libs) -> None:
-    """Loads each library with RTLD_GLOBAL, so that FMU binaries find its symbols."""
-    import ctypes
-    from .fmu import CosimError
-    for lib in libs:
-        try:
-            ctypes.CDLL(str(lib), mode=ctypes.RTLD_GLOBAL)
-        except OSError as e:
-            raise CosimError(str(lib), "preload", f"cannot load: {e}") from None
-
-
 def _units(pairs) -> dict:
-    return dict(_kv(u, "--unit") for u in pairs)
+    return dict(split_kv(u, "--unit") for u in pairs)
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -265,7 +194,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                                  "not several (the scheduler's workers run the sweep)")
             res = {}
             for r in ns.resource:
-                k, v = _kv(r, "--resource")
+                k, v = split_kv(r, "--resource")
                 try:
                     res[k] = float(v)
                 except ValueError:
@@ -289,7 +218,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             if len(ns.csv) == 1 and "=" not in ns.csv[0]:
                 written = plot_csv(ns.csv[0], ns.out, ns.signals, ns.ssp, ns.dpi, ns.resources)
             else:
-                runs = [_kv(c, "plot") if "=" in c else (Path(c).stem, c) for c in ns.csv]
+                runs = [split_kv(c, "plot") if "=" in c else (Path(c).stem, c) for c in ns.csv]
                 written = plot_overlay(runs, ns.out, ns.signals, ns.ssp, ns.dpi, ns.resources)
             for pth, _ in written:
                 print(pth)
@@ -314,7 +243,7 @@ def main(argv: Optional[List[str]] = None) -> int:
 
         if ns.cmd == "evaluate":
             from .evaluate import DEFAULT_OMEGAS, evaluate
-            readme, rows = evaluate(ns.controller, [_kv(p, "--param") for p in ns.param], ns.out,
+            readme, rows = evaluate(ns.controller, [split_kv(p, "--param") for p in ns.param], ns.out,
                                     ns.label, ns.omega or DEFAULT_OMEGAS, not ns.no_iss)
             for u in rows[0].unconnected:
                 print(f"maglev_cosim: warning: controller input {u} is not connected: no plant "

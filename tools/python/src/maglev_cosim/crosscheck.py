@@ -84,10 +84,9 @@ def run_rust(exe: Path, system: Path, run_args: Sequence[str], out: Path) -> Non
 
 
 def run_python(system: Path, run_args: Sequence[str], out: Path) -> None:
-    from .cli import options_from_args, run_parser
-    ns = run_parser().parse_args([str(system), *run_args, "--output", str(out)])
     from . import runner
-    from .cli import preload
+    from .run_options import options_from_args, preload, run_parser
+    ns = run_parser().parse_args([str(system), *run_args, "--output", str(out)])
     preload(ns.preload)
     opts = options_from_args(ns)
     runner.run(str(system), opts, str(out), resources=ns.resources or [])

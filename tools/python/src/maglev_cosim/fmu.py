@@ -253,28 +253,25 @@ class Slave:
         n = len(vrs)
         return Batch(kind, (self._vrtype * n)(*vrs), (self._ctype[kind] * n)(), n)
 
-    def get(self, b: "Batch"):
-        """Reads the batch's variables into b.values (returns the ctypes array)."""
+    def _transfer(self, calls, b: "Batch") -> None:
+        """One get or set call (`calls`: the getters or setters by kind) on the batch."""
         if b.n:
             try:
                 if self.is3:
-                    self._get[b.kind](self.c, b.vrs, b.n, b.values, b.n)
+                    calls[b.kind](self.c, b.vrs, b.n, b.values, b.n)
                 else:
-                    self._get[b.kind](self.c, b.vrs, b.n, b.values)
+                    calls[b.kind](self.c, b.vrs, b.n, b.values)
             except FMICallException as e:
                 raise self._fail(e) from e
+
+    def get(self, b: "Batch"):
+        """Reads the batch's variables into b.values (returns the ctypes array)."""
+        self._transfer(self._get, b)
         return b.values
 
     def set(self, b: "Batch"):
         """Writes b.values to the batch's variables."""
-        if b.n:
-            try:
-                if self.is3:
-                    self._set[b.kind](self.c, b.vrs, b.n, b.values, b.n)
-                else:
-                    self._set[b.kind](self.c, b.vrs, b.n, b.values)
-            except FMICallException as e:
-                raise self._fail(e) from e
+        self._transfer(self._set, b)
 
     def set_value(self, var, value):
         """Sets one variable (a parameter or start value) from a Python value."""

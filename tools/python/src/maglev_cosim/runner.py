@@ -80,20 +80,12 @@ def rust_round(v: float) -> float:
 
 
 def parse_f64(s: str) -> Optional[float]:
-    """model_description::parse_f64 (xs:double plus Rust's f64 syntax)."""
+    """model_description::parse_f64 (xs:double plus Rust's f64 syntax): the SSV reading of
+    `ssp.parse_double`, but without Python's digit separators (`1_000`) and the empty string."""
     t = s.strip()
-    if t in ("INF", "+INF"):
-        return float("inf")
-    if t == "-INF":
-        return float("-inf")
-    if t == "NaN":
-        return float("nan")
     if "_" in t or t == "":
         return None
-    try:
-        return float(t)
-    except ValueError:
-        return None
+    return sspmod.parse_double(t)
 
 
 def multiple_of(x: float, h: float) -> Optional[int]:
