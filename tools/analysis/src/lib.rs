@@ -27,8 +27,12 @@
 //!   bus + payload through the co-simulation, one-way vs two-way payload spectra.
 //! * [`centring`] — stroke centring under quasi-steady acceleration: exact transmissibility
 //!   with the leg-length loop, the trade-off over structures and ω_n, 600 s time responses.
+//! * [`centred_model`] — the exact centred loop, below both [`centring`] and [`centring_fmu`].
+//! * [`options`] — the report's options and backend, below both [`report`] and [`bus_study`].
 //! * [`parallel`] — a work queue over the machine's cores (`std::thread::scope`).
 //! * [`report`] — writes `README.md`, the CSVs, and runs `plot_report.py` for the PNGs.
+//!
+//! Layering (top-down) and what the crate may import: the crate's `README.md`, "Layer".
 
 #![allow(clippy::needless_range_loop)]
 

@@ -3,6 +3,11 @@
 //! The model descriptions come from the binaries themselves (`fmu_export_model_description`),
 //! so the XML in an FMU always matches its binary. The archives are deterministic: fixed entry
 //! order, timestamps and permissions, so the same inputs give byte-identical zips.
+//!
+//! Layer: a build tool above the export layer. It imports `model-description` (to read and
+//! check the descriptions), `libloading` and `zip`; it links no FMU crate (it `dlopen`s their
+//! built binaries) and no crate imports it. Modules, top-down: `main` (the `fmu-bundle` binary:
+//! `cargo build` of the FMU crates, then this library) over `lib` (the packing).
 
 use model_description::{FmiVersion, ModelDescription};
 use std::ffi::{c_char, c_int, CStr};
