@@ -112,60 +112,128 @@ impl DiscreteController {
         let template = law.state();
         let make = |v: &[f64]| -> LadrcState {
             let mut s = template;
-            for i in 0..6 {
-                s.channels[i] = EsoState {
-                    predicted: [v[4 * i], v[4 * i + 1], v[4 * i + 2]],
-                    y_held: v[4 * i + 3],
-                    gain,
-                };
-            }
+            set_observer(&mut s, gain, v);
             s
         };
-        let read = |s: &LadrcState| -> [f64; CTRL_DIM] {
-            let mut v = [0.0; CTRL_DIM];
-            for i in 0..6 {
-                let ch = &s.channels[i];
-                v[4 * i..4 * i + 3].copy_from_slice(&ch.predicted);
-                v[4 * i + 3] = ch.y_held;
-            }
+        let read = |s: &LadrcState| -> Vec<f64> {
+            let mut v = vec![0.0; CTRL_DIM];
+            read_observer(s, &mut v);
             v
         };
-        let mut a = DMatrix::zeros(CTRL_DIM, CTRL_DIM);
-        let mut b = DMatrix::zeros(CTRL_DIM, 6);
-        let mut cm = DMatrix::zeros(6, CTRL_DIM);
-        let mut d = DMatrix::zeros(6, 6);
-        let zero_in = CInputs::default();
-        for j in 0..CTRL_DIM {
-            let mut v = [0.0; CTRL_DIM];
-            v[j] = 1.0;
-            law.restore(&make(&v)).map_err(|e| e.to_string())?;
-            let s = law.evaluate(&zero_in);
-            law.advance(&zero_in, &s);
-            let next = read(&law.state());
-            for r in 0..6 {
-                cm[(r, j)] = s.forces[r];
-            }
-            for r in 0..CTRL_DIM {
-                a[(r, j)] = next[r];
-            }
-        }
-        for j in 0..6 {
-            law.restore(&make(&[0.0; CTRL_DIM]))
-                .map_err(|e| e.to_string())?;
-            let mut inp = CInputs::default();
-            inp.pose[j] = 1.0;
-            let s = law.evaluate(&inp);
-            law.advance(&inp, &s);
-            let next = read(&law.state());
-            for r in 0..6 {
-                d[(r, j)] = s.forces[r];
-            }
-            for r in 0..CTRL_DIM {
-                b[(r, j)] = next[r];
-            }
-        }
+        let [a, b, cm, d] = probe_law(
+            &mut law,
+            (CTRL_DIM, 6),
+            make,
+            read,
+            &CInputs::default(),
+            |inp, j| inp.pose[j] = 1.0,
+        )?;
         Ok(Self { a, b, c: cm, d })
     }
+}
+
+/// Plant-state forcing over one sample of period `period` by the unit base motion `e^{jωt}`
+/// along `dof` (12-vector): exact, or through the second-order hold with the hold integrals
+/// `gam` of [`linalg::polynomial_hold_discretisation`].
+pub(crate) fn base_forcing(
+    lin: &LinearModel,
+    gam: &[DMatrix<f64>; 3],
+    period: f64,
+    omega: f64,
+    dof: usize,
+    hold: BaseHold,
+) -> DVector<C64> {
+    let b = &lin.b;
+    let bp = linalg::column(b, input_index::BASE_POSE + dof);
+    let bv = linalg::column(b, input_index::BASE_VEL + dof);
+    let ba = linalg::column(b, input_index::BASE_ACC + dof);
+    let jw = c(0.0, omega);
+    let g: DVector<C64> = DVector::from_fn(12, |r, _| c(bp[r], 0.0) + jw * bv[r] + jw * jw * ba[r]);
+    match hold {
+        BaseHold::Exact => {
+            let gm = DMatrix::from_column_slice(12, 1, g.as_slice());
+            let w = linalg::sinusoid_forcing(&lin.a, &gm, omega, period);
+            linalg::column(&w, 0)
+        }
+        BaseHold::SecondOrder => {
+            let c1: DVector<C64> = DVector::from_fn(12, |r, _| jw * bp[r] + jw * jw * bv[r]);
+            let c2: DVector<C64> = DVector::from_fn(12, |r, _| jw * jw * bp[r] * 0.5);
+            let g0 = linalg::to_complex(&gam[0]);
+            let g1 = linalg::to_complex(&gam[1]);
+            let g2 = linalg::to_complex(&gam[2]);
+            g0 * g + g1 * c1 + g2 * c2
+        }
+    }
+}
+
+/// Sets the observer words of `s`'s six channels from `v[0..24]` (per channel the three
+/// predicted states, then the held measurement), with measurement gain `gain`.
+pub(crate) fn set_observer(s: &mut LadrcState, gain: [f64; 3], v: &[f64]) {
+    for i in 0..6 {
+        s.channels[i] = EsoState {
+            predicted: [v[4 * i], v[4 * i + 1], v[4 * i + 2]],
+            y_held: v[4 * i + 3],
+            gain,
+        };
+    }
+}
+
+/// Reads the observer words of `s` into `v[0..24]`, in the order of [`set_observer`].
+pub(crate) fn read_observer(s: &LadrcState, v: &mut [f64]) {
+    for i in 0..6 {
+        let ch = &s.channels[i];
+        v[4 * i..4 * i + 3].copy_from_slice(&ch.predicted);
+        v[4 * i + 3] = ch.y_held;
+    }
+}
+
+/// `[A, B, C, D]` of a LADRC law that is linear between saturations, by unit probes of one
+/// `evaluate` + `advance` each: column j of A and C from the state `make(e_j)` under the inputs
+/// `base`, column j of B and D from `make(0)` under `base` with input j set by `unit(_, j)`.
+/// `dims` = (state words, inputs); `read` gives the state words after the step.
+pub(crate) fn probe_law(
+    law: &mut fmu_controller::Ladrc,
+    dims: (usize, usize),
+    make: impl Fn(&[f64]) -> LadrcState,
+    read: impl Fn(&LadrcState) -> Vec<f64>,
+    base: &CInputs,
+    unit: impl Fn(&mut CInputs, usize),
+) -> Result<[DMatrix<f64>; 4], String> {
+    let (nx, nu) = dims;
+    let mut a = DMatrix::zeros(nx, nx);
+    let mut b = DMatrix::zeros(nx, nu);
+    let mut cm = DMatrix::zeros(6, nx);
+    let mut d = DMatrix::zeros(6, nu);
+    let zero = vec![0.0; nx];
+    for j in 0..nx {
+        let mut v = zero.clone();
+        v[j] = 1.0;
+        law.restore(&make(&v)).map_err(|e| e.to_string())?;
+        let s = law.evaluate(base);
+        law.advance(base, &s);
+        let next = read(&law.state());
+        for r in 0..6 {
+            cm[(r, j)] = s.forces[r];
+        }
+        for r in 0..nx {
+            a[(r, j)] = next[r];
+        }
+    }
+    for j in 0..nu {
+        law.restore(&make(&zero)).map_err(|e| e.to_string())?;
+        let mut inp = *base;
+        unit(&mut inp, j);
+        let s = law.evaluate(&inp);
+        law.advance(&inp, &s);
+        let next = read(&law.state());
+        for r in 0..6 {
+            d[(r, j)] = s.forces[r];
+        }
+        for r in 0..nx {
+            b[(r, j)] = next[r];
+        }
+    }
+    Ok([a, b, cm, d])
 }
 
 /// The sampled-data loop of one [`Case`] (module docs).
@@ -289,28 +357,7 @@ impl SampledDataModel {
 
     /// Base forcing over one sample for a unit base motion along `dof` (12-vector).
     fn forcing(&self, omega: f64, dof: usize, hold: BaseHold) -> DVector<C64> {
-        let b = &self.lin.b;
-        let bp = linalg::column(b, input_index::BASE_POSE + dof);
-        let bv = linalg::column(b, input_index::BASE_VEL + dof);
-        let ba = linalg::column(b, input_index::BASE_ACC + dof);
-        let jw = c(0.0, omega);
-        let g: DVector<C64> =
-            DVector::from_fn(12, |r, _| c(bp[r], 0.0) + jw * bv[r] + jw * jw * ba[r]);
-        match hold {
-            BaseHold::Exact => {
-                let gm = DMatrix::from_column_slice(12, 1, g.as_slice());
-                let w = linalg::sinusoid_forcing(&self.lin.a, &gm, omega, self.period);
-                linalg::column(&w, 0)
-            }
-            BaseHold::SecondOrder => {
-                let c1: DVector<C64> = DVector::from_fn(12, |r, _| jw * bp[r] + jw * jw * bv[r]);
-                let c2: DVector<C64> = DVector::from_fn(12, |r, _| jw * jw * bp[r] * 0.5);
-                let g0 = linalg::to_complex(&self.gam[0]);
-                let g1 = linalg::to_complex(&self.gam[1]);
-                let g2 = linalg::to_complex(&self.gam[2]);
-                g0 * g + g1 * c1 + g2 * c2
-            }
-        }
+        base_forcing(&self.lin, &self.gam, self.period, omega, dof, hold)
     }
 
     /// Steady-state response at the sampling instants to the base motion `e^{jωt}` along

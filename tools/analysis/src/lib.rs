@@ -27,12 +27,17 @@
 //!   bus + payload through the co-simulation, one-way vs two-way payload spectra.
 //! * [`centring`] — stroke centring under quasi-steady acceleration: exact transmissibility
 //!   with the leg-length loop, the trade-off over structures and ω_n, 600 s time responses.
+//! * [`centred_model`] — the exact centred loop, below both [`centring`] and [`centring_fmu`].
+//! * [`options`] — the report's options and backend, below both [`report`] and [`bus_study`].
 //! * [`parallel`] — a work queue over the machine's cores (`std::thread::scope`).
 //! * [`report`] — writes `README.md`, the CSVs, and runs `plot_report.py` for the PNGs.
+//!
+//! Layering (top-down) and what the crate may import: the crate's `README.md`, "Layer".
 
 #![allow(clippy::needless_range_loop)]
 
 pub mod bus_study;
+pub mod centred_model;
 pub mod centring;
 pub mod centring_fmu;
 pub mod config;
@@ -43,6 +48,7 @@ pub mod linalg;
 pub mod metrics;
 pub mod noise;
 pub mod octave;
+pub mod options;
 pub mod parallel;
 pub mod report;
 pub mod scenarios;
