@@ -7,12 +7,19 @@
 //! the variable's ("if the type of the connector differs from the type of the underlying FMU
 //! variable this constitutes an error"); `ssc:Real@unit` names a unit defined in the `ssd:Units`
 //! of the same file. A Connector without a type or unit takes the variable's.
+//!
+//! [`SystemDescription::load_fmus`] is here, not in [`crate::ssp`]: loading a description's
+//! FMUs includes this check, and the SSP reader stays a layer below it.
 
 use crate::error::{Error, Result};
 use crate::fmu::Fmu;
-use crate::ssp::{Component, ConnectorKind, SystemDescription};
-use model_description::{BaseUnit, Causality, ModelDescription, ScalarVariable, VarType};
+use crate::ssp::{Component, Connector, ConnectorKind, SystemDescription};
+use model_description::{BaseUnit, Causality, ModelDescription, VarType};
 use std::sync::Arc;
+
+/// The declared unit of a variable (its own, else its declared type's); it lives a layer
+/// down, where the loader uses it too.
+pub use crate::description::unit_of;
 
 /// A Connector as `cosim pack` writes it.
 #[derive(Clone, Debug, PartialEq)]
@@ -60,18 +67,6 @@ pub fn kind_of(c: Causality) -> Option<&'static str> {
     })
 }
 
-/// The declared unit of a variable: its own, else its declared type's.
-#[must_use]
-pub fn unit_of(md: &ModelDescription, v: &ScalarVariable) -> Option<String> {
-    v.unit.clone().or_else(|| {
-        let t = v.declared_type.as_ref()?;
-        md.type_definitions
-            .iter()
-            .find(|d| &d.name == t)
-            .and_then(|d| d.unit.clone())
-    })
-}
-
 /// The SI definition of a unit in the FMU's UnitDefinitions (None: undefined, or defined
 /// without a BaseUnit).
 #[must_use]
@@ -107,6 +102,42 @@ pub fn from_model(md: &ModelDescription, connected: &dyn Fn(&str) -> bool) -> Ve
         .collect()
 }
 
+impl SystemDescription {
+    /// The FMUs of the components (loaded now unless the description holds them already),
+    /// with their declared Connectors checked against them ([`check`]).
+    ///
+    /// Each FMU is named in messages as the system names it: `X.ssp/SystemStructure.ssd
+    /// (Component controller, source resources/LadrcController.fmu)` (never the temporary
+    /// folder an archive is unpacked into); for a bare `.ssd` the file found is added.
+    pub fn load_fmus(&self) -> Result<Vec<Arc<Fmu>>> {
+        if let Some(l) = &self.loaded {
+            return Ok(l.clone());
+        }
+        let mut out = Vec::new();
+        for c in &self.components {
+            let p = c.path.as_ref().ok_or_else(|| {
+                Error::new(
+                    &self.file,
+                    format!("Component {}@source", c.name),
+                    "not resolved",
+                )
+            })?;
+            let found = if self.archive.is_some() {
+                String::new()
+            } else {
+                format!(" = {}", p.display())
+            };
+            let shown = format!(
+                "{} (Component {}, source {}{found})",
+                self.file, c.name, c.source
+            );
+            out.push(Fmu::load_as(p, shown)?);
+        }
+        check(self, &out)?;
+        Ok(out)
+    }
+}
+
 /// Checks every declared Connector of every component against its FMU (one per component, in
 /// order): the variable exists, and kind, type and unit agree. Errors name the description's
 /// file, the component and the Connector.
@@ -124,7 +155,7 @@ pub fn check(desc: &SystemDescription, fmus: &[Arc<Fmu>]) -> Result<()> {
     Ok(())
 }
 
-fn check_one(c: &Component, f: &Fmu, k: &crate::ssp::Connector) -> Result<(), String> {
+fn check_one(c: &Component, f: &Fmu, k: &Connector) -> Result<(), String> {
     let md = &f.md;
     let v = f.variable(&k.name).ok_or_else(|| {
         format!(

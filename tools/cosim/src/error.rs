@@ -38,3 +38,20 @@ impl fmt::Display for Error {
 impl std::error::Error for Error {}
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// An I/O (or archive) error as the master's [`Error`]: `what` failed, with the cause.
+pub(crate) fn io_err(file: &str, element: &str, what: &str, e: impl fmt::Display) -> Error {
+    Error::new(file, element, format!("{what}: {e}"))
+}
+
+/// An error with its chain of sources (libloading puts dlerror's text in the source).
+pub(crate) fn chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut src = e.source();
+    while let Some(x) = src {
+        s.push_str(": ");
+        s.push_str(&x.to_string());
+        src = x.source();
+    }
+    s
+}

@@ -15,8 +15,9 @@
 //! A `Get` reads its recorded variables only at output points (and, for components at their
 //! own step, at each of their points), and its exchanged outputs at every point.
 
+use crate::description::ValueKind;
 use crate::error::Result;
-use crate::fmu::{Fmu, Instance, ValueKind};
+use crate::fmu::{Fmu, Instance};
 use crate::graph::Step;
 use crate::output::{ColumnKind, RowBlock, Schema};
 

@@ -2,51 +2,18 @@
 //! description with the project's parser, `dlopen` the Linux binary and resolve its functions;
 //! instances with typed, allocation-free get/set/doStep calls.
 
-use crate::error::{Error, Result};
+use crate::description::parse_description;
+use crate::error::{chain, io_err, Error, Result};
 use crate::ffi::*;
 use libloading::os::unix::{Library, RTLD_LOCAL, RTLD_NOW};
-use model_description::{Causality, FmiVersion, ModelDescription, ScalarVariable, VarType};
+use model_description::{Causality, FmiVersion, ModelDescription, ScalarVariable};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 use std::ptr;
 use std::sync::{Arc, Mutex};
 
-/// The family of a variable's values as the master moves them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum ValueKind {
-    /// FMI 2.0 Real, FMI 3.0 Float64.
-    Real,
-    /// FMI 2.0 Integer and Enumeration, FMI 3.0 Int32.
-    Integer,
-    Boolean,
-    String,
-}
-
-impl ValueKind {
-    /// The kind of a variable, or `None` for types the master does not move (FMI 3.0 Float32,
-    /// Int8/16/64, UInt*, Binary, Clock and Enumeration, which is 64-bit in FMI 3.0).
-    #[must_use]
-    pub fn of(v: &ScalarVariable, version: FmiVersion) -> Option<ValueKind> {
-        Some(match (v.var_type, version) {
-            (VarType::Float64, _) => ValueKind::Real,
-            (VarType::Int32, _) => ValueKind::Integer,
-            (VarType::Enumeration, FmiVersion::Fmi2) => ValueKind::Integer,
-            (VarType::Boolean, _) => ValueKind::Boolean,
-            (VarType::String, _) => ValueKind::String,
-            _ => return None,
-        })
-    }
-
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            ValueKind::Real => "Real",
-            ValueKind::Integer => "Integer",
-            ValueKind::Boolean => "Boolean",
-            ValueKind::String => "String",
-        }
-    }
-}
+pub use crate::description::{Description, ValueKind};
+pub use crate::host::{preload, preload_from_env};
 
 /// FMI status codes (same numbering in 2.0 and 3.0).
 pub const OK: c_int = 0;
@@ -140,133 +107,6 @@ pub struct Fmu {
     // Field order matters: the library is unloaded before the directory is removed.
     _lib: Library,
     dir: tempfile::TempDir,
-}
-
-fn io_err(file: &str, element: &str, what: &str, e: impl std::fmt::Display) -> Error {
-    Error::new(file, element, format!("{what}: {e}"))
-}
-
-/// An error with its chain of sources (libloading puts dlerror's text in the source).
-fn chain(e: &dyn std::error::Error) -> String {
-    let mut s = e.to_string();
-    let mut src = e.source();
-    while let Some(x) = src {
-        s.push_str(": ");
-        s.push_str(&x.to_string());
-        src = x.source();
-    }
-    s
-}
-
-/// Loads a shared library with RTLD_GLOBAL for the rest of the process, so that FMU binaries
-/// that leave symbols to the host find them: e.g. the FMUs of the PyPI package `pythonfmu`,
-/// which need `libpython3.X.so` (`cosim run --preload`, or `COSIM_PRELOAD=a.so:b.so`).
-pub fn preload(path: &Path) -> Result<()> {
-    use libloading::os::unix::RTLD_GLOBAL;
-    // SAFETY: as for an FMU binary; the library is never unloaded.
-    let lib = unsafe { Library::open(Some(path), RTLD_NOW | RTLD_GLOBAL) }.map_err(|e| {
-        Error::new(
-            path.display().to_string(),
-            "preload",
-            format!("cannot load: {}", chain(&e)),
-        )
-    })?;
-    std::mem::forget(lib);
-    Ok(())
-}
-
-/// Preloads the libraries listed in `COSIM_PRELOAD` (colon-separated), once per process.
-pub fn preload_from_env() -> Result<()> {
-    static DONE: std::sync::OnceLock<std::result::Result<(), Error>> = std::sync::OnceLock::new();
-    DONE.get_or_init(|| {
-        if let Ok(v) = std::env::var("COSIM_PRELOAD") {
-            for p in v.split(':').filter(|p| !p.is_empty()) {
-                preload(Path::new(p))?;
-            }
-        }
-        Ok(())
-    })
-    .clone()
-}
-
-/// The model description of an FMU, read from its archive without unpacking or loading the
-/// binary (what `cosim info` shows: it needs no libpython for a pythonfmu FMU).
-pub struct Description {
-    /// The `.fmu` as given, for messages.
-    pub file: String,
-    pub md: ModelDescription,
-    pub version: FmiVersion,
-}
-
-/// Parses a model description and checks it has a Co-Simulation interface.
-fn parse_description(file: &str, xml: &str) -> Result<(ModelDescription, FmiVersion)> {
-    let at = |e: model_description::Error| {
-        Error::new(
-            file,
-            format!("modelDescription.xml: {}", e.element),
-            e.problem,
-        )
-    };
-    let md = ModelDescription::from_xml(xml).map_err(at)?;
-    let version = model_description::detect_version(xml).map_err(at)?;
-    if md.co_simulation.is_none() {
-        return Err(Error::new(
-            file,
-            "modelDescription.xml: fmiModelDescription/CoSimulation",
-            "the FMU has no Co-Simulation interface (Model Exchange only FMUs are not supported)",
-        ));
-    }
-    Ok((md, version))
-}
-
-impl Description {
-    /// Reads `modelDescription.xml` out of an `.fmu` archive.
-    pub fn read(path: impl AsRef<Path>) -> Result<Description> {
-        use std::io::Read;
-        let path = path.as_ref();
-        let file = path.display().to_string();
-        let f = std::fs::File::open(path).map_err(|e| io_err(&file, "", "cannot open", e))?;
-        let mut zip =
-            zip::ZipArchive::new(f).map_err(|e| io_err(&file, "", "not a zip archive", e))?;
-        let mut xml = String::new();
-        zip.by_name("modelDescription.xml")
-            .map_err(|_| Error::new(&file, "modelDescription.xml", "missing from the archive"))?
-            .read_to_string(&mut xml)
-            .map_err(|e| io_err(&file, "modelDescription.xml", "cannot read", e))?;
-        let (md, version) = parse_description(&file, &xml)?;
-        Ok(Description { file, md, version })
-    }
-
-    /// The unit of a variable (its own, else its type definition's).
-    #[must_use]
-    pub fn unit_of(&self, v: &ScalarVariable) -> Option<String> {
-        crate::connectors::unit_of(&self.md, v)
-    }
-
-    /// Inputs of the model, in model-description order.
-    pub fn inputs(&self) -> impl Iterator<Item = &ScalarVariable> {
-        self.md
-            .variables
-            .iter()
-            .filter(|v| v.causality == Causality::Input)
-    }
-
-    /// Outputs of the model, in model-description order.
-    pub fn outputs(&self) -> impl Iterator<Item = &ScalarVariable> {
-        self.md
-            .variables
-            .iter()
-            .filter(|v| v.causality == Causality::Output)
-    }
-
-    /// Whether output `out` depends directly on input `inp` (undeclared: yes).
-    #[must_use]
-    pub fn output_depends_on(&self, out: u32, inp: u32) -> bool {
-        match self.md.output_unknown(out) {
-            None => true,
-            Some(u) => u.depends_on(inp),
-        }
-    }
 }
 
 impl Drop for Fmu {
@@ -423,7 +263,7 @@ impl Fmu {
     /// The declared unit of a variable (its own or its declared type's).
     #[must_use]
     pub fn unit_of(&self, v: &ScalarVariable) -> Option<String> {
-        crate::connectors::unit_of(&self.md, v)
+        crate::description::unit_of(&self.md, v)
     }
 
     /// Inputs of the model, in model-description order.

@@ -1,7 +1,8 @@
 //! `cosim info` and `cosim check`, of an FMU or of a system (its algebraic loops included).
 
+use crate::description::Description;
 use crate::error::Result;
-use crate::fmu::{Description, Fmu, Instance, LogLevel};
+use crate::fmu::{Fmu, Instance, LogLevel};
 use crate::graph::Step;
 use crate::master::{Options, Simulation, System};
 use crate::ssp::SystemDescription;

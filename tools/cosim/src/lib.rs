@@ -14,11 +14,13 @@
 
 pub mod cleanup;
 pub mod connectors;
+mod description;
 pub mod error;
 mod exchange;
 mod ffi;
 pub mod fmu;
 pub mod graph;
+mod host;
 pub mod info;
 pub mod input;
 pub mod master;

@@ -172,7 +172,7 @@ pub fn preload_libpython() -> Result<()> {
             // Before any FMU thread starts: the embedded interpreter reads it at its start.
             std::env::set_var("PYTHONPATH", &env.site_packages);
         }
-        crate::fmu::preload(&env.libpython)
+        crate::host::preload(&env.libpython)
     })
     .clone()
 }

@@ -106,6 +106,24 @@ fn line_of(text: &str, pos: usize) -> usize {
         + 1
 }
 
+/// An element from its start tag, which spans `at` .. `open_end` in `text`.
+fn open(e: &BytesStart, text: &str, at: usize, open_end: usize) -> Result<Element, String> {
+    let line = line_of(text, at);
+    let mut el = start(e, line, at).map_err(|m| format!("line {line}: {m}"))?;
+    el.open_end = open_end;
+    Ok(el)
+}
+
+/// A complete element: a child of the one still open, else the root (there is one).
+fn close(stack: &mut [Element], root: &mut Option<Element>, el: Element) -> Result<(), String> {
+    match stack.last_mut() {
+        Some(p) => p.children.push(el),
+        None if root.is_some() => return Err("more than one root element".into()),
+        None => *root = Some(el),
+    }
+    Ok(())
+}
+
 /// Parses a document into its root element. The error is the problem text (with the line).
 pub fn parse(text: &str) -> Result<Element, String> {
     let mut reader = quick_xml::Reader::from_str(text);
@@ -124,38 +142,17 @@ pub fn parse(text: &str) -> Result<Element, String> {
         })?;
         match ev {
             Event::Start(e) => {
-                let mut el = start(&e, line_of(text, pos), pos)
-                    .map_err(|m| format!("line {}: {m}", line_of(text, pos)))?;
-                el.open_end = reader.buffer_position() as usize;
-                stack.push(el);
+                stack.push(open(&e, text, pos, reader.buffer_position() as usize)?);
             }
             Event::Empty(e) => {
-                let mut el = start(&e, line_of(text, pos), pos)
-                    .map_err(|m| format!("line {}: {m}", line_of(text, pos)))?;
-                el.open_end = reader.buffer_position() as usize;
+                let mut el = open(&e, text, pos, reader.buffer_position() as usize)?;
                 el.end = el.open_end;
-                match stack.last_mut() {
-                    Some(p) => p.children.push(el),
-                    None => {
-                        if root.is_some() {
-                            return Err("more than one root element".into());
-                        }
-                        root = Some(el);
-                    }
-                }
+                close(&mut stack, &mut root, el)?;
             }
             Event::End(_) => {
                 let mut el = stack.pop().ok_or("unbalanced end tag")?;
                 el.end = reader.buffer_position() as usize;
-                match stack.last_mut() {
-                    Some(p) => p.children.push(el),
-                    None => {
-                        if root.is_some() {
-                            return Err("more than one root element".into());
-                        }
-                        root = Some(el);
-                    }
-                }
+                close(&mut stack, &mut root, el)?;
             }
             Event::Eof => break,
             _ => {}

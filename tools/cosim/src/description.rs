@@ -1,0 +1,137 @@
+//! An FMU's model description as the master uses it, below the loader ([`crate::fmu`]) and
+//! everything that reads variables: the kinds of values the master moves ([`ValueKind`]), a
+//! variable's unit ([`unit_of`]), and the description read out of an archive without unpacking
+//! it or loading its binary ([`Description`], what `cosim info` shows).
+
+use crate::error::{io_err, Error, Result};
+use model_description::{Causality, FmiVersion, ModelDescription, ScalarVariable, VarType};
+use std::path::Path;
+
+/// The family of a variable's values as the master moves them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ValueKind {
+    /// FMI 2.0 Real, FMI 3.0 Float64.
+    Real,
+    /// FMI 2.0 Integer and Enumeration, FMI 3.0 Int32.
+    Integer,
+    Boolean,
+    String,
+}
+
+impl ValueKind {
+    /// The kind of a variable, or `None` for types the master does not move (FMI 3.0 Float32,
+    /// Int8/16/64, UInt*, Binary, Clock and Enumeration, which is 64-bit in FMI 3.0).
+    #[must_use]
+    pub fn of(v: &ScalarVariable, version: FmiVersion) -> Option<ValueKind> {
+        Some(match (v.var_type, version) {
+            (VarType::Float64, _) => ValueKind::Real,
+            (VarType::Int32, _) => ValueKind::Integer,
+            (VarType::Enumeration, FmiVersion::Fmi2) => ValueKind::Integer,
+            (VarType::Boolean, _) => ValueKind::Boolean,
+            (VarType::String, _) => ValueKind::String,
+            _ => return None,
+        })
+    }
+
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            ValueKind::Real => "Real",
+            ValueKind::Integer => "Integer",
+            ValueKind::Boolean => "Boolean",
+            ValueKind::String => "String",
+        }
+    }
+}
+
+/// The declared unit of a variable: its own, else its declared type's.
+#[must_use]
+pub fn unit_of(md: &ModelDescription, v: &ScalarVariable) -> Option<String> {
+    v.unit.clone().or_else(|| {
+        let t = v.declared_type.as_ref()?;
+        md.type_definitions
+            .iter()
+            .find(|d| &d.name == t)
+            .and_then(|d| d.unit.clone())
+    })
+}
+
+/// The model description of an FMU, read from its archive without unpacking or loading the
+/// binary (what `cosim info` shows: it needs no libpython for a pythonfmu FMU).
+pub struct Description {
+    /// The `.fmu` as given, for messages.
+    pub file: String,
+    pub md: ModelDescription,
+    pub version: FmiVersion,
+}
+
+/// Parses a model description and checks it has a Co-Simulation interface.
+pub(crate) fn parse_description(file: &str, xml: &str) -> Result<(ModelDescription, FmiVersion)> {
+    let at = |e: model_description::Error| {
+        Error::new(
+            file,
+            format!("modelDescription.xml: {}", e.element),
+            e.problem,
+        )
+    };
+    let md = ModelDescription::from_xml(xml).map_err(at)?;
+    let version = model_description::detect_version(xml).map_err(at)?;
+    if md.co_simulation.is_none() {
+        return Err(Error::new(
+            file,
+            "modelDescription.xml: fmiModelDescription/CoSimulation",
+            "the FMU has no Co-Simulation interface (Model Exchange only FMUs are not supported)",
+        ));
+    }
+    Ok((md, version))
+}
+
+impl Description {
+    /// Reads `modelDescription.xml` out of an `.fmu` archive.
+    pub fn read(path: impl AsRef<Path>) -> Result<Description> {
+        use std::io::Read;
+        let path = path.as_ref();
+        let file = path.display().to_string();
+        let f = std::fs::File::open(path).map_err(|e| io_err(&file, "", "cannot open", e))?;
+        let mut zip =
+            zip::ZipArchive::new(f).map_err(|e| io_err(&file, "", "not a zip archive", e))?;
+        let mut xml = String::new();
+        zip.by_name("modelDescription.xml")
+            .map_err(|_| Error::new(&file, "modelDescription.xml", "missing from the archive"))?
+            .read_to_string(&mut xml)
+            .map_err(|e| io_err(&file, "modelDescription.xml", "cannot read", e))?;
+        let (md, version) = parse_description(&file, &xml)?;
+        Ok(Description { file, md, version })
+    }
+
+    /// The unit of a variable (its own, else its type definition's).
+    #[must_use]
+    pub fn unit_of(&self, v: &ScalarVariable) -> Option<String> {
+        unit_of(&self.md, v)
+    }
+
+    /// Inputs of the model, in model-description order.
+    pub fn inputs(&self) -> impl Iterator<Item = &ScalarVariable> {
+        self.md
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+    }
+
+    /// Outputs of the model, in model-description order.
+    pub fn outputs(&self) -> impl Iterator<Item = &ScalarVariable> {
+        self.md
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+    }
+
+    /// Whether output `out` depends directly on input `inp` (undeclared: yes).
+    #[must_use]
+    pub fn output_depends_on(&self, out: u32, inp: u32) -> bool {
+        match self.md.output_unknown(out) {
+            None => true,
+            Some(u) => u.depends_on(inp),
+        }
+    }
+}

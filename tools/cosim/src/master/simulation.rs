@@ -1,0 +1,68 @@
+//! The state of a run ([`Simulation`]) and what a run did ([`Summary`]). Built in
+//! [`super`] (set-up), stepped in [`super::stepping`].
+
+use super::coupling::CsvInputs;
+use super::error_control::ErrorControl;
+use crate::exchange::ExchangePlan;
+use crate::fmu::Instance;
+use crate::output::{RowBlock, Schema};
+use std::time::Duration;
+
+/// What a run did.
+#[derive(Clone, Debug, Default)]
+pub struct Summary {
+    pub steps: u64,
+    pub rows: u64,
+    /// Rejected steps (error control).
+    pub rejected: u64,
+    /// Set when a component asked to stop.
+    pub terminated_at: Option<f64>,
+    pub wall: Duration,
+}
+
+/// An instantiated, initialized system, ready to step.
+pub struct Simulation {
+    pub(super) file: String,
+    pub names: Vec<String>,
+    pub(super) insts: Vec<Instance>,
+    pub(super) mult: Vec<u64>,
+    pub(super) next: Vec<u64>,
+    /// Per component: whether it takes part at the current point, and whether its recorded
+    /// variables are read there.
+    pub(super) at: Vec<bool>,
+    pub(super) full: Vec<bool>,
+    pub(super) all: Vec<bool>,
+    pub(super) plan: ExchangePlan,
+    pub(super) csv: Option<CsvInputs>,
+    /// Column names after `time`.
+    pub columns: Vec<String>,
+    pub(super) block: RowBlock,
+    pub(super) t0: f64,
+    pub(super) h: f64,
+    pub(super) n_steps: u64,
+    pub(super) out_every: u64,
+    pub(super) ec: Option<ErrorControl>,
+    pub(super) progress: bool,
+    /// Communication points done so far (bench).
+    pub(super) n_done: u64,
+}
+
+impl Simulation {
+    /// The schema of the rows (column names and kinds after `time`).
+    #[must_use]
+    pub fn schema(&self) -> &Schema {
+        &self.plan.schema
+    }
+
+    /// The file of the system, for messages.
+    #[must_use]
+    pub fn file(&self) -> &str {
+        &self.file
+    }
+
+    /// Number of communication steps of a run.
+    #[must_use]
+    pub fn n_steps(&self) -> u64 {
+        self.n_steps
+    }
+}
