@@ -6,7 +6,7 @@
 //! Integer values as integers, Boolean values as `1` / `0`. Rows are assembled byte by byte in
 //! one reused buffer, which goes to the writer in large chunks.
 
-use super::{ColumnKind, ResultSink, RowBlock, Schema};
+use super::block::{ColumnKind, ResultSink, RowBlock, Schema};
 use std::io::{self, Write};
 
 /// Bytes gathered before they go to the underlying writer.

@@ -5,7 +5,7 @@
 //! column and written as a row group every [`ROW_GROUP_ROWS`] rows, so a long run never holds
 //! more than one row group in memory.
 
-use super::{ColumnKind, ResultSink, RowBlock, Schema};
+use super::block::{ColumnKind, ResultSink, RowBlock, Schema};
 use parquet::basic::{Compression, Repetition, Type as PhysicalType};
 use parquet::data_type::{BoolType, DataType, DoubleType, Int32Type};
 use parquet::errors::ParquetError;
