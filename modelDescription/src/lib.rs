@@ -1,64 +1,37 @@
 //! Typed FMI model descriptions, written and read as FMI 2.0 and FMI 3.0 `modelDescription.xml`.
 //!
-//! [`ModelDescription`] is version-neutral: one value describes a model for both standards. The
-//! [`fmi2`] and [`fmi3`] modules hold the serde mirrors of each schema (attributes as strings, so
-//! that numbers are written exactly and read leniently) and the conversions. The reader is meant
-//! for any third-party FMU: unknown elements, vendor annotations and optional attributes are
-//! ignored rather than rejected; what the project needs is checked after parsing.
+//! [`ModelDescription`] is version-neutral: one value describes a model for both standards. One
+//! reader ([`read`](crate::read)) and one writer ([`write`](crate::write)) serve both versions;
+//! the [`fmi2`] and [`fmi3`] modules hold only each version's spelling of the schema, as a
+//! [`Schema`](crate::schema::Schema) table. Attributes are handled as text, so that numbers
+//! are written exactly and read leniently. The reader is meant for any third-party FMU:
+//! unknown elements, vendor annotations and optional attributes are ignored rather than
+//! rejected; what the project needs is checked after parsing.
 
 mod error;
 pub mod fmi2;
 pub mod fmi3;
 mod number;
+mod read;
+mod schema;
 mod types;
-mod xmlcommon;
+mod values;
+mod write;
+mod xml;
 
 pub use error::Error;
 pub use number::{format_f64, parse_bool, parse_f64};
 pub use types::*;
 
-/// The FMI version a description is written for, or was read from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum FmiVersion {
-    Fmi2,
-    Fmi3,
-}
-
-impl FmiVersion {
-    /// Folder name used under `target/fmu/` and `target/ssp/`.
-    #[must_use]
-    pub fn dir_name(self) -> &'static str {
-        match self {
-            FmiVersion::Fmi2 => "fmi2",
-            FmiVersion::Fmi3 => "fmi3",
-        }
-    }
-
-    /// Platform folder of the binaries inside an FMU for 64-bit Linux.
-    #[must_use]
-    pub fn linux_platform(self) -> &'static str {
-        match self {
-            FmiVersion::Fmi2 => "linux64",
-            FmiVersion::Fmi3 => "x86_64-linux",
-        }
-    }
-}
-
 impl ModelDescription {
     /// Serializes the description as a `modelDescription.xml` of the given version.
     pub fn to_xml(&self, version: FmiVersion) -> Result<String, Error> {
-        match version {
-            FmiVersion::Fmi2 => fmi2::write(self),
-            FmiVersion::Fmi3 => fmi3::write(self),
-        }
+        write::write(self, schema(version))
     }
 
     /// Parses a `modelDescription.xml` of either version (told apart by `fmiVersion`).
     pub fn from_xml(xml: &str) -> Result<Self, Error> {
-        match detect_version(xml)? {
-            FmiVersion::Fmi2 => fmi2::read(xml),
-            FmiVersion::Fmi3 => fmi3::read(xml),
-        }
+        read::read(xml, schema(detect_version(xml)?))
     }
 
     /// A token derived from the whole description (with an empty token), so that any change of
@@ -94,6 +67,14 @@ impl ModelDescription {
     #[must_use]
     pub fn variable_by_vr(&self, vr: u32) -> Option<&ScalarVariable> {
         self.variables.iter().find(|v| v.value_reference == vr)
+    }
+}
+
+/// The schema table of a version.
+fn schema(version: FmiVersion) -> &'static schema::Schema {
+    match version {
+        FmiVersion::Fmi2 => &fmi2::SCHEMA,
+        FmiVersion::Fmi3 => &fmi3::SCHEMA,
     }
 }
 

@@ -222,3 +222,19 @@ fn sample_is_written_byte_for_byte_as_expected() {
         assert_eq!(xml, expected, "{v:?}");
     }
 }
+
+/// Content nested deeper than any schema element is skipped, not built into a tree (whose
+/// recursive drop could overflow the stack on hostile input).
+#[test]
+fn deep_vendor_nesting_is_skipped() {
+    let n = 200_000;
+    let xml = format!(
+        r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="t"><Annotations>{}{}</Annotations><ModelVariables><Float64 name="x" valueReference="1"/></ModelVariables></fmiModelDescription>"#,
+        "<a>".repeat(n),
+        "</a>".repeat(n)
+    );
+    let md = ModelDescription::from_xml(&xml).unwrap();
+    assert_eq!(md.variables.len(), 1);
+    let e = ModelDescription::from_xml(r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="t"><ModelVariables>"#).unwrap_err();
+    assert!(e.problem.contains("<ModelVariables> is not closed"), "{e}");
+}

@@ -1,5 +1,32 @@
 //! The version-neutral description of a model.
 
+/// The FMI version a description is written for, or was read from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum FmiVersion {
+    Fmi2,
+    Fmi3,
+}
+
+impl FmiVersion {
+    /// Folder name used under `target/fmu/` and `target/ssp/`.
+    #[must_use]
+    pub fn dir_name(self) -> &'static str {
+        match self {
+            FmiVersion::Fmi2 => "fmi2",
+            FmiVersion::Fmi3 => "fmi3",
+        }
+    }
+
+    /// Platform folder of the binaries inside an FMU for 64-bit Linux.
+    #[must_use]
+    pub fn linux_platform(self) -> &'static str {
+        match self {
+            FmiVersion::Fmi2 => "linux64",
+            FmiVersion::Fmi3 => "x86_64-linux",
+        }
+    }
+}
+
 /// Whole model description.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ModelDescription {
