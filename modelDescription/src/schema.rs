@@ -1,6 +1,6 @@
-//! What FMI 2.0 and FMI 3.0 spell differently, as a table each version fills in
-//! ([`crate::fmi2::SCHEMA`], [`crate::fmi3::SCHEMA`]). The reader and the writer are shared and
-//! look every version-specific name up here.
+//! What FMI 2.0 and FMI 3.0 spell differently, as a table each version fills in (`SCHEMA` in
+//! the modules `fmi2` and `fmi3`, one layer up). The reader and the writer are shared and are
+//! handed the table; every version-specific name is looked up in it.
 
 use crate::number::{format_f64, parse_bool, parse_f64};
 use crate::types::{CoSimulation, VarType};

@@ -1,6 +1,6 @@
 //! A minimal XML element tree: read from text with quick-xml, written back with two-space
-//! indentation. The schema tables of [`crate::schema`] name what to look for in it; this module
-//! knows nothing of FMI.
+//! indentation. The reader and writer above it name what to look for; this module knows
+//! nothing of FMI.
 
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::{Reader, XmlVersion};
