@@ -12,6 +12,7 @@
 //! - [`output`]: results as CSV or Parquet, written in blocks of rows.
 //! - [`info`]: `cosim info` / `cosim check`.
 
+mod abi;
 pub mod cleanup;
 pub mod connectors;
 mod description;
@@ -23,6 +24,7 @@ pub mod graph;
 mod host;
 pub mod info;
 pub mod input;
+mod logging;
 pub mod master;
 pub mod output;
 pub mod pack;

@@ -1,0 +1,642 @@
+//! The importer's side of the two C interfaces: what differs between FMI 2.0 and 3.0 when
+//! cosim calls an FMU, behind one trait ([`Calls`]), so that [`crate::fmu::Instance`] holds
+//! each call once. The declarations themselves (types, signatures, the symbol table and its
+//! loader) are `fmi-abi`'s.
+
+use crate::error::{Error, Result};
+use crate::ffi::{calloc, cosim_fmi2_logger, free};
+use fmi_abi::{fmi2, fmi3, require};
+use model_description::FmiVersion;
+use std::ffi::{c_char, c_int, c_void, CStr};
+use std::ptr;
+
+/// A call of the interface, named per version by [`Calls::name`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Call {
+    Instantiate,
+    SetDebugLogging,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetReal,
+    SetReal,
+    GetInteger,
+    SetInteger,
+    GetBoolean,
+    SetBoolean,
+    GetString,
+    SetString,
+    DoStep,
+    GetState,
+    SetState,
+}
+
+/// What a doStep returned: the status and whether the FMU asked to end the simulation.
+pub(crate) struct Stepped {
+    pub status: c_int,
+    pub terminated: bool,
+}
+
+/// The version-specific half of every call cosim makes. Statuses are the standards' codes
+/// (the same numbers in both). Safety of every method: `c` is a live instance of this
+/// library and the slices are as long as the call says.
+pub(crate) trait Calls: Send + Sync {
+    /// The function's name in this version, for messages.
+    fn name(&self, call: Call) -> &'static str;
+    /// Instantiates for Co-Simulation; `resources` is the unpacked folder's `resources/`
+    /// as a path with a trailing slash. The FMI 2.0 callbacks are returned to outlive the
+    /// instance.
+    unsafe fn instantiate(
+        &self,
+        name: &CStr,
+        token: &CStr,
+        resources: &str,
+        env: *mut c_void,
+        logging_on: bool,
+    ) -> Result<(*mut c_void, Option<Box<fmi2::fmi2CallbackFunctions>>)>;
+    unsafe fn free_instance(&self, c: *mut c_void);
+    unsafe fn set_debug_logging(&self, c: *mut c_void, on: bool, cats: &[*const c_char]) -> c_int;
+    /// FMI 2.0 fmi2SetupExperiment + fmi2EnterInitializationMode, FMI 3.0
+    /// fmi3EnterInitializationMode: the status and the call that gave it.
+    unsafe fn enter_initialization(
+        &self,
+        c: *mut c_void,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> (c_int, Call);
+    unsafe fn exit_initialization_mode(&self, c: *mut c_void) -> c_int;
+    unsafe fn terminate(&self, c: *mut c_void) -> c_int;
+    unsafe fn reset(&self, c: *mut c_void) -> c_int;
+    unsafe fn get_real(&self, c: *mut c_void, vrs: &[u32], out: &mut [f64]) -> c_int;
+    unsafe fn set_real(&self, c: *mut c_void, vrs: &[u32], vals: &[f64]) -> c_int;
+    unsafe fn get_integer(&self, c: *mut c_void, vrs: &[u32], out: &mut [i32]) -> c_int;
+    unsafe fn set_integer(&self, c: *mut c_void, vrs: &[u32], vals: &[i32]) -> c_int;
+    /// `scratch` converts FMI 2.0's C-int Booleans; it holds at least `vrs.len()` values.
+    unsafe fn get_boolean(
+        &self,
+        c: *mut c_void,
+        vrs: &[u32],
+        out: &mut [bool],
+        scratch: &mut [c_int],
+    ) -> c_int;
+    unsafe fn set_boolean(
+        &self,
+        c: *mut c_void,
+        vrs: &[u32],
+        vals: &[bool],
+        scratch: &mut [c_int],
+    ) -> c_int;
+    unsafe fn get_string(&self, c: *mut c_void, vr: u32, out: &mut *const c_char) -> c_int;
+    unsafe fn set_string(&self, c: *mut c_void, vr: u32, value: *const c_char) -> c_int;
+    unsafe fn do_step(&self, c: *mut c_void, t: f64, h: f64, no_set_prior: bool) -> Stepped;
+    /// The FMU-state calls; `None` when the library does not export them.
+    unsafe fn get_state(&self, c: *mut c_void, state: &mut *mut c_void) -> Option<c_int>;
+    unsafe fn set_state(&self, c: *mut c_void, state: *mut c_void) -> Option<c_int>;
+    unsafe fn free_state(&self, c: *mut c_void, state: &mut *mut c_void);
+}
+
+/// Resolves the library's functions for `version`. Errors name the binary and the first
+/// required function it lacks; the FMU-state functions are required when the description
+/// declares `canGetAndSetFMUstate`.
+pub(crate) fn resolve(
+    lib: &libloading::Library,
+    version: FmiVersion,
+    file: &str,
+    rel: &str,
+    state: bool,
+) -> Result<Box<dyn Calls>> {
+    let missing = |e: fmi_abi::Missing| {
+        Error::new(
+            file,
+            rel,
+            format!("missing function: {} is not exported by the binary", e.0),
+        )
+    };
+    // SAFETY: the symbols of these names have the standard's signatures.
+    match version {
+        FmiVersion::Fmi2 => {
+            let f = unsafe { fmi2::Functions::load(lib) };
+            Fmi2::new(f, state)
+                .map(|a| Box::new(a) as Box<dyn Calls>)
+                .map_err(missing)
+        }
+        FmiVersion::Fmi3 => {
+            let f = unsafe { fmi3::Functions::load(lib) };
+            Fmi3::new(f, state)
+                .map(|a| Box::new(a) as Box<dyn Calls>)
+                .map_err(missing)
+        }
+    }
+}
+
+/// The FMI 2.0 functions cosim calls, checked present.
+struct Fmi2 {
+    instantiate: fmi2::fmi2InstantiateTYPE,
+    free_instance: fmi2::fmi2FreeInstanceTYPE,
+    set_debug_logging: fmi2::fmi2SetDebugLoggingTYPE,
+    setup_experiment: fmi2::fmi2SetupExperimentTYPE,
+    enter_initialization_mode: fmi2::fmi2EnterInitializationModeTYPE,
+    exit_initialization_mode: fmi2::fmi2ExitInitializationModeTYPE,
+    terminate: fmi2::fmi2TerminateTYPE,
+    reset: fmi2::fmi2ResetTYPE,
+    get_real: fmi2::fmi2GetRealTYPE,
+    get_integer: fmi2::fmi2GetIntegerTYPE,
+    get_boolean: fmi2::fmi2GetBooleanTYPE,
+    get_string: fmi2::fmi2GetStringTYPE,
+    set_real: fmi2::fmi2SetRealTYPE,
+    set_integer: fmi2::fmi2SetIntegerTYPE,
+    set_boolean: fmi2::fmi2SetBooleanTYPE,
+    set_string: fmi2::fmi2SetStringTYPE,
+    do_step: fmi2::fmi2DoStepTYPE,
+    /// Optional: asked only after a Discard, for the terminated flag.
+    get_boolean_status: Option<fmi2::fmi2GetBooleanStatusTYPE>,
+    get_fmu_state: Option<fmi2::fmi2GetFMUstateTYPE>,
+    set_fmu_state: Option<fmi2::fmi2SetFMUstateTYPE>,
+    free_fmu_state: Option<fmi2::fmi2FreeFMUstateTYPE>,
+}
+
+/// `Some` entries of a table, or the first missing name.
+macro_rules! required {
+    ($f:ident, $($field:ident),*) => {
+        ($(require($f.$field, stringify!($field))?),*)
+    };
+}
+
+/// The FMU-state entries: each required when the description promises them.
+fn state_entry<T: Copy>(
+    f: Option<T>,
+    name: &'static str,
+    required: bool,
+) -> std::result::Result<Option<T>, fmi_abi::Missing> {
+    if required {
+        require(f, name).map(Some)
+    } else {
+        Ok(f)
+    }
+}
+
+impl Fmi2 {
+    fn new(f: fmi2::Functions, state: bool) -> std::result::Result<Self, fmi_abi::Missing> {
+        let (
+            instantiate,
+            free_instance,
+            set_debug_logging,
+            setup_experiment,
+            enter,
+            exit,
+            terminate,
+            reset,
+        ) = required!(
+            f,
+            fmi2Instantiate,
+            fmi2FreeInstance,
+            fmi2SetDebugLogging,
+            fmi2SetupExperiment,
+            fmi2EnterInitializationMode,
+            fmi2ExitInitializationMode,
+            fmi2Terminate,
+            fmi2Reset
+        );
+        let (
+            get_real,
+            get_integer,
+            get_boolean,
+            get_string,
+            set_real,
+            set_integer,
+            set_boolean,
+            set_string,
+            do_step,
+        ) = required!(
+            f,
+            fmi2GetReal,
+            fmi2GetInteger,
+            fmi2GetBoolean,
+            fmi2GetString,
+            fmi2SetReal,
+            fmi2SetInteger,
+            fmi2SetBoolean,
+            fmi2SetString,
+            fmi2DoStep
+        );
+        Ok(Fmi2 {
+            instantiate,
+            free_instance,
+            set_debug_logging,
+            setup_experiment,
+            enter_initialization_mode: enter,
+            exit_initialization_mode: exit,
+            terminate,
+            reset,
+            get_real,
+            get_integer,
+            get_boolean,
+            get_string,
+            set_real,
+            set_integer,
+            set_boolean,
+            set_string,
+            do_step,
+            get_boolean_status: f.fmi2GetBooleanStatus,
+            get_fmu_state: state_entry(f.fmi2GetFMUstate, "fmi2GetFMUstate", state)?,
+            set_fmu_state: state_entry(f.fmi2SetFMUstate, "fmi2SetFMUstate", state)?,
+            free_fmu_state: state_entry(f.fmi2FreeFMUstate, "fmi2FreeFMUstate", state)?,
+        })
+    }
+}
+
+impl Calls for Fmi2 {
+    fn name(&self, call: Call) -> &'static str {
+        match call {
+            Call::Instantiate => "fmi2Instantiate",
+            Call::SetDebugLogging => "fmi2SetDebugLogging",
+            Call::SetupExperiment => "fmi2SetupExperiment",
+            Call::EnterInitializationMode => "fmi2EnterInitializationMode",
+            Call::ExitInitializationMode => "fmi2ExitInitializationMode",
+            Call::Terminate => "fmi2Terminate",
+            Call::Reset => "fmi2Reset",
+            Call::GetReal => "fmi2GetReal",
+            Call::SetReal => "fmi2SetReal",
+            Call::GetInteger => "fmi2GetInteger",
+            Call::SetInteger => "fmi2SetInteger",
+            Call::GetBoolean => "fmi2GetBoolean",
+            Call::SetBoolean => "fmi2SetBoolean",
+            Call::GetString => "fmi2GetString",
+            Call::SetString => "fmi2SetString",
+            Call::DoStep => "fmi2DoStep",
+            Call::GetState => "fmi2GetFMUstate",
+            Call::SetState => "fmi2SetFMUstate",
+        }
+    }
+    unsafe fn instantiate(
+        &self,
+        name: &CStr,
+        token: &CStr,
+        resources: &str,
+        env: *mut c_void,
+        logging_on: bool,
+    ) -> Result<(*mut c_void, Option<Box<fmi2::fmi2CallbackFunctions>>)> {
+        let uri = std::ffi::CString::new(crate::logging::file_uri(std::path::Path::new(resources)))
+            .unwrap_or_default();
+        let cb = Box::new(fmi2::fmi2CallbackFunctions {
+            logger: Some(cosim_fmi2_logger),
+            allocateMemory: Some(calloc),
+            freeMemory: Some(free),
+            stepFinished: None,
+            componentEnvironment: env,
+        });
+        let c = (self.instantiate)(
+            name.as_ptr(),
+            fmi2::fmi2CoSimulation,
+            token.as_ptr(),
+            uri.as_ptr(),
+            &*cb,
+            fmi2::fmi2False,
+            c_int::from(logging_on),
+        );
+        Ok((c, Some(cb)))
+    }
+    unsafe fn free_instance(&self, c: *mut c_void) {
+        (self.free_instance)(c);
+    }
+    unsafe fn set_debug_logging(&self, c: *mut c_void, on: bool, cats: &[*const c_char]) -> c_int {
+        (self.set_debug_logging)(c, c_int::from(on), cats.len(), cats.as_ptr())
+    }
+    unsafe fn enter_initialization(
+        &self,
+        c: *mut c_void,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> (c_int, Call) {
+        let st = (self.setup_experiment)(
+            c,
+            c_int::from(tolerance.is_some()),
+            tolerance.unwrap_or(0.0),
+            start,
+            c_int::from(stop.is_some()),
+            stop.unwrap_or(0.0),
+        );
+        if st > fmi2::fmi2Warning {
+            return (st, Call::SetupExperiment);
+        }
+        (
+            (self.enter_initialization_mode)(c),
+            Call::EnterInitializationMode,
+        )
+    }
+    unsafe fn exit_initialization_mode(&self, c: *mut c_void) -> c_int {
+        (self.exit_initialization_mode)(c)
+    }
+    unsafe fn terminate(&self, c: *mut c_void) -> c_int {
+        (self.terminate)(c)
+    }
+    unsafe fn reset(&self, c: *mut c_void) -> c_int {
+        (self.reset)(c)
+    }
+    unsafe fn get_real(&self, c: *mut c_void, vrs: &[u32], out: &mut [f64]) -> c_int {
+        (self.get_real)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+    }
+    unsafe fn set_real(&self, c: *mut c_void, vrs: &[u32], vals: &[f64]) -> c_int {
+        (self.set_real)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr())
+    }
+    unsafe fn get_integer(&self, c: *mut c_void, vrs: &[u32], out: &mut [i32]) -> c_int {
+        (self.get_integer)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+    }
+    unsafe fn set_integer(&self, c: *mut c_void, vrs: &[u32], vals: &[i32]) -> c_int {
+        (self.set_integer)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr())
+    }
+    unsafe fn get_boolean(
+        &self,
+        c: *mut c_void,
+        vrs: &[u32],
+        out: &mut [bool],
+        scratch: &mut [c_int],
+    ) -> c_int {
+        let n = vrs.len();
+        let st = (self.get_boolean)(c, vrs.as_ptr(), n, scratch.as_mut_ptr());
+        for (o, i) in out.iter_mut().zip(&scratch[..n]) {
+            *o = *i != 0;
+        }
+        st
+    }
+    unsafe fn set_boolean(
+        &self,
+        c: *mut c_void,
+        vrs: &[u32],
+        vals: &[bool],
+        scratch: &mut [c_int],
+    ) -> c_int {
+        let n = vrs.len();
+        for (o, b) in scratch[..n].iter_mut().zip(vals) {
+            *o = c_int::from(*b);
+        }
+        (self.set_boolean)(c, vrs.as_ptr(), n, scratch.as_ptr())
+    }
+    unsafe fn get_string(&self, c: *mut c_void, vr: u32, out: &mut *const c_char) -> c_int {
+        (self.get_string)(c, &vr, 1, out)
+    }
+    unsafe fn set_string(&self, c: *mut c_void, vr: u32, value: *const c_char) -> c_int {
+        (self.set_string)(c, &vr, 1, &value)
+    }
+    unsafe fn do_step(&self, c: *mut c_void, t: f64, h: f64, no_set_prior: bool) -> Stepped {
+        let status = (self.do_step)(c, t, h, c_int::from(no_set_prior));
+        // A Discard may mean "terminated": FMI 2.0 says so through fmi2GetBooleanStatus.
+        let mut terminated = false;
+        if status == fmi2::fmi2Discard {
+            if let Some(gbs) = self.get_boolean_status {
+                let mut term: c_int = 0;
+                terminated = gbs(c, fmi2::fmi2Terminated, &mut term) == fmi2::fmi2OK && term != 0;
+            }
+        }
+        Stepped { status, terminated }
+    }
+    unsafe fn get_state(&self, c: *mut c_void, state: &mut *mut c_void) -> Option<c_int> {
+        self.get_fmu_state.map(|f| f(c, state))
+    }
+    unsafe fn set_state(&self, c: *mut c_void, state: *mut c_void) -> Option<c_int> {
+        self.set_fmu_state.map(|f| f(c, state))
+    }
+    unsafe fn free_state(&self, c: *mut c_void, state: &mut *mut c_void) {
+        if let Some(f) = self.free_fmu_state {
+            f(c, state);
+        }
+    }
+}
+
+/// The FMI 3.0 functions cosim calls, checked present.
+struct Fmi3 {
+    instantiate: fmi3::fmi3InstantiateCoSimulationTYPE,
+    free_instance: fmi3::fmi3FreeInstanceTYPE,
+    set_debug_logging: fmi3::fmi3SetDebugLoggingTYPE,
+    enter_initialization_mode: fmi3::fmi3EnterInitializationModeTYPE,
+    exit_initialization_mode: fmi3::fmi3ExitInitializationModeTYPE,
+    terminate: fmi3::fmi3TerminateTYPE,
+    reset: fmi3::fmi3ResetTYPE,
+    get_float64: fmi3::fmi3GetFloat64TYPE,
+    get_int32: fmi3::fmi3GetInt32TYPE,
+    get_boolean: fmi3::fmi3GetBooleanTYPE,
+    get_string: fmi3::fmi3GetStringTYPE,
+    set_float64: fmi3::fmi3SetFloat64TYPE,
+    set_int32: fmi3::fmi3SetInt32TYPE,
+    set_boolean: fmi3::fmi3SetBooleanTYPE,
+    set_string: fmi3::fmi3SetStringTYPE,
+    do_step: fmi3::fmi3DoStepTYPE,
+    get_fmu_state: Option<fmi3::fmi3GetFMUStateTYPE>,
+    set_fmu_state: Option<fmi3::fmi3SetFMUStateTYPE>,
+    free_fmu_state: Option<fmi3::fmi3FreeFMUStateTYPE>,
+}
+
+impl Fmi3 {
+    fn new(f: fmi3::Functions, state: bool) -> std::result::Result<Self, fmi_abi::Missing> {
+        let (instantiate, free_instance, set_debug_logging, enter, exit, terminate, reset) = required!(
+            f,
+            fmi3InstantiateCoSimulation,
+            fmi3FreeInstance,
+            fmi3SetDebugLogging,
+            fmi3EnterInitializationMode,
+            fmi3ExitInitializationMode,
+            fmi3Terminate,
+            fmi3Reset
+        );
+        let (
+            get_float64,
+            get_int32,
+            get_boolean,
+            get_string,
+            set_float64,
+            set_int32,
+            set_boolean,
+            set_string,
+            do_step,
+        ) = required!(
+            f,
+            fmi3GetFloat64,
+            fmi3GetInt32,
+            fmi3GetBoolean,
+            fmi3GetString,
+            fmi3SetFloat64,
+            fmi3SetInt32,
+            fmi3SetBoolean,
+            fmi3SetString,
+            fmi3DoStep
+        );
+        Ok(Fmi3 {
+            instantiate,
+            free_instance,
+            set_debug_logging,
+            enter_initialization_mode: enter,
+            exit_initialization_mode: exit,
+            terminate,
+            reset,
+            get_float64,
+            get_int32,
+            get_boolean,
+            get_string,
+            set_float64,
+            set_int32,
+            set_boolean,
+            set_string,
+            do_step,
+            get_fmu_state: state_entry(f.fmi3GetFMUState, "fmi3GetFMUState", state)?,
+            set_fmu_state: state_entry(f.fmi3SetFMUState, "fmi3SetFMUState", state)?,
+            free_fmu_state: state_entry(f.fmi3FreeFMUState, "fmi3FreeFMUState", state)?,
+        })
+    }
+}
+
+/// The FMI 3.0 logger: the message comes formatted, so it goes to the sink directly.
+unsafe extern "C" fn log_message3(
+    env: *mut c_void,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    crate::logging::log_sink(env, ptr::null(), status, category, message);
+}
+
+impl Calls for Fmi3 {
+    fn name(&self, call: Call) -> &'static str {
+        match call {
+            Call::Instantiate => "fmi3InstantiateCoSimulation",
+            Call::SetDebugLogging => "fmi3SetDebugLogging",
+            Call::SetupExperiment | Call::EnterInitializationMode => "fmi3EnterInitializationMode",
+            Call::ExitInitializationMode => "fmi3ExitInitializationMode",
+            Call::Terminate => "fmi3Terminate",
+            Call::Reset => "fmi3Reset",
+            Call::GetReal => "fmi3GetFloat64",
+            Call::SetReal => "fmi3SetFloat64",
+            Call::GetInteger => "fmi3GetInt32",
+            Call::SetInteger => "fmi3SetInt32",
+            Call::GetBoolean => "fmi3GetBoolean",
+            Call::SetBoolean => "fmi3SetBoolean",
+            Call::GetString => "fmi3GetString",
+            Call::SetString => "fmi3SetString",
+            Call::DoStep => "fmi3DoStep",
+            Call::GetState => "fmi3GetFMUState",
+            Call::SetState => "fmi3SetFMUState",
+        }
+    }
+    unsafe fn instantiate(
+        &self,
+        name: &CStr,
+        token: &CStr,
+        resources: &str,
+        env: *mut c_void,
+        logging_on: bool,
+    ) -> Result<(*mut c_void, Option<Box<fmi2::fmi2CallbackFunctions>>)> {
+        let path = std::ffi::CString::new(resources).unwrap_or_default();
+        let c = (self.instantiate)(
+            name.as_ptr(),
+            token.as_ptr(),
+            path.as_ptr(),
+            fmi3::fmi3False,
+            logging_on,
+            false, // eventModeUsed
+            false, // earlyReturnAllowed
+            ptr::null(),
+            0,
+            env,
+            Some(log_message3),
+            None,
+        );
+        Ok((c, None))
+    }
+    unsafe fn free_instance(&self, c: *mut c_void) {
+        (self.free_instance)(c);
+    }
+    unsafe fn set_debug_logging(&self, c: *mut c_void, on: bool, cats: &[*const c_char]) -> c_int {
+        (self.set_debug_logging)(c, on, cats.len(), cats.as_ptr())
+    }
+    unsafe fn enter_initialization(
+        &self,
+        c: *mut c_void,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> (c_int, Call) {
+        let st = (self.enter_initialization_mode)(
+            c,
+            tolerance.is_some(),
+            tolerance.unwrap_or(0.0),
+            start,
+            stop.is_some(),
+            stop.unwrap_or(0.0),
+        );
+        (st, Call::EnterInitializationMode)
+    }
+    unsafe fn exit_initialization_mode(&self, c: *mut c_void) -> c_int {
+        (self.exit_initialization_mode)(c)
+    }
+    unsafe fn terminate(&self, c: *mut c_void) -> c_int {
+        (self.terminate)(c)
+    }
+    unsafe fn reset(&self, c: *mut c_void) -> c_int {
+        (self.reset)(c)
+    }
+    unsafe fn get_real(&self, c: *mut c_void, vrs: &[u32], out: &mut [f64]) -> c_int {
+        (self.get_float64)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
+    }
+    unsafe fn set_real(&self, c: *mut c_void, vrs: &[u32], vals: &[f64]) -> c_int {
+        (self.set_float64)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr(), vals.len())
+    }
+    unsafe fn get_integer(&self, c: *mut c_void, vrs: &[u32], out: &mut [i32]) -> c_int {
+        (self.get_int32)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
+    }
+    unsafe fn set_integer(&self, c: *mut c_void, vrs: &[u32], vals: &[i32]) -> c_int {
+        (self.set_int32)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr(), vals.len())
+    }
+    unsafe fn get_boolean(
+        &self,
+        c: *mut c_void,
+        vrs: &[u32],
+        out: &mut [bool],
+        _: &mut [c_int],
+    ) -> c_int {
+        // fmi3Boolean is C `bool`: no conversion.
+        (self.get_boolean)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
+    }
+    unsafe fn set_boolean(
+        &self,
+        c: *mut c_void,
+        vrs: &[u32],
+        vals: &[bool],
+        _: &mut [c_int],
+    ) -> c_int {
+        (self.set_boolean)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr(), vals.len())
+    }
+    unsafe fn get_string(&self, c: *mut c_void, vr: u32, out: &mut *const c_char) -> c_int {
+        (self.get_string)(c, &vr, 1, out, 1)
+    }
+    unsafe fn set_string(&self, c: *mut c_void, vr: u32, value: *const c_char) -> c_int {
+        (self.set_string)(c, &vr, 1, &value, 1)
+    }
+    unsafe fn do_step(&self, c: *mut c_void, t: f64, h: f64, no_set_prior: bool) -> Stepped {
+        let (mut event, mut terminated, mut early, mut last) = (false, false, false, 0.0);
+        let status = (self.do_step)(
+            c,
+            t,
+            h,
+            no_set_prior,
+            &mut event,
+            &mut terminated,
+            &mut early,
+            &mut last,
+        );
+        Stepped { status, terminated }
+    }
+    unsafe fn get_state(&self, c: *mut c_void, state: &mut *mut c_void) -> Option<c_int> {
+        self.get_fmu_state.map(|f| f(c, state))
+    }
+    unsafe fn set_state(&self, c: *mut c_void, state: *mut c_void) -> Option<c_int> {
+        self.set_fmu_state.map(|f| f(c, state))
+    }
+    unsafe fn free_state(&self, c: *mut c_void, state: &mut *mut c_void) {
+        if let Some(f) = self.free_fmu_state {
+            f(c, state);
+        }
+    }
+}
