@@ -44,7 +44,8 @@
 
 use crate::error::ControllerError;
 use crate::io::{Inputs, DOF};
-use crate::sampled::ParamSpec;
+use crate::params::ParamSpec;
+use crate::words::{write_f64s, WordReader};
 use nalgebra::{DMatrix, Matrix6, Vector6};
 
 /// Filter states per DOF (the largest order).
@@ -73,27 +74,24 @@ impl Default for CentringParams {
 
 /// The parameter declarations, appended to the LADRC's and the PD's tables.
 pub const CENTRING_PARAMETERS: [ParamSpec; 3] = [
-    ParamSpec {
-        name: "centring_bandwidth",
-        unit: "rad/s",
-        default: 0.0,
-        tunable: false,
-        description: "stroke centring bandwidth w_n on the leg lengths (0: off, the inertial controller exactly); needs leg_length_1..6 connected",
-    },
-    ParamSpec {
-        name: "centring_order",
-        unit: "1",
-        default: 2.0,
-        tunable: false,
-        description: "centring filter order: 2 (stroke a/w_n^2, leakage 2 zeta w_n/w) or 3 (stroke (2 zeta+1) a/w_n^2, leakage (2 zeta+1) w_n^2/w^2)",
-    },
-    ParamSpec {
-        name: "centring_damping",
-        unit: "1",
-        default: 1.0,
-        tunable: false,
-        description: "damping ratio zeta of the centring filter",
-    },
+    ParamSpec::real(
+        "centring_bandwidth",
+        "rad/s",
+        0.0,
+        "stroke centring bandwidth w_n on the leg lengths (0: off, the inertial controller exactly); needs leg_length_1..6 connected",
+    ),
+    ParamSpec::integer(
+        "centring_order",
+        2,
+        (2, 3),
+        "centring filter order: 2 (stroke a/w_n^2, leakage 2 zeta w_n/w) or 3 (stroke (2 zeta+1) a/w_n^2, leakage (2 zeta+1) w_n^2/w^2)",
+    ),
+    ParamSpec::real(
+        "centring_damping",
+        "1",
+        1.0,
+        "damping ratio zeta of the centring filter",
+    ),
 ];
 
 impl CentringParams {
@@ -481,15 +479,13 @@ impl CentringSlot {
     /// Appends the state's words.
     pub fn write(s: &CentringSlotState, out: &mut Vec<u64>) {
         for w in &s.filter {
-            crate::sampled::write_f64s(out, w);
+            write_f64s(out, w);
         }
         out.push(u64::from(s.started));
     }
 
     /// Reads a state written by [`CentringSlot::write`].
-    pub fn read(
-        r: &mut crate::sampled::WordReader<'_>,
-    ) -> Result<CentringSlotState, ControllerError> {
+    pub fn read(r: &mut WordReader<'_>) -> Result<CentringSlotState, ControllerError> {
         let mut s = CentringSlotState::default();
         for w in &mut s.filter {
             *w = r.f64s()?;

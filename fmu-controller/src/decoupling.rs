@@ -8,7 +8,7 @@
 use nalgebra::{Matrix6, Vector6};
 
 use crate::error::ControllerError;
-use crate::io::DOF;
+use crate::io::{clamp_forces, Sample, DOF};
 
 /// Smallest accepted reciprocal condition number σ_min/σ_max of B.
 pub const MIN_RECIPROCAL_CONDITION: f64 = 1e-12;
@@ -75,5 +75,23 @@ impl Decoupling {
     #[must_use]
     pub fn virtual_control(&self, f: &[f64; DOF]) -> [f64; DOF] {
         (self.b * Vector6::from(*f)).into()
+    }
+
+    /// The sample a virtual control U gives: F_a = clamp(B⁻¹U, ±`force_limit`), and the
+    /// virtual control consistent with it (U itself unless a leg saturated, then B·F_a).
+    #[inline]
+    #[must_use]
+    pub fn sample(&self, u: &[f64; DOF], force_limit: f64) -> Sample {
+        let (forces, saturated) = clamp_forces(&self.leg_forces(u), force_limit);
+        let virtual_control = if saturated == 0 {
+            *u
+        } else {
+            self.virtual_control(&forces)
+        };
+        Sample {
+            forces,
+            virtual_control,
+            saturated,
+        }
     }
 }

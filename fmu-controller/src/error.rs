@@ -82,7 +82,7 @@ impl fmt::Display for ControllerError {
 impl std::error::Error for ControllerError {}
 
 /// `Ok` if `value` is finite and > 0, else an [`ControllerError::InvalidParameter`].
-pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, ControllerError> {
+pub fn positive(name: &'static str, value: f64) -> Result<f64, ControllerError> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
@@ -94,8 +94,8 @@ pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, Controller
     }
 }
 
-/// `Ok` if `value` is finite and ≥ 0.
-pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64, ControllerError> {
+/// `Ok` if `value` is finite and ≥ 0, else an [`ControllerError::InvalidParameter`].
+pub fn non_negative(name: &'static str, value: f64) -> Result<f64, ControllerError> {
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {

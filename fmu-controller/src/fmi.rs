@@ -6,6 +6,7 @@
 //! `fmu_export::export_fmu!(ControllerFmu<Ladrc>);`.
 
 use crate::io::{Inputs, INPUT_NAMES, OUTPUT_NAMES};
+use crate::params::{ParamKind, ParamSpec};
 use crate::sampled::Saturation;
 use crate::SensorNoise;
 use crate::{
@@ -65,11 +66,44 @@ pub struct ControllerVars {
     outputs: [Real; 6],
     platform: PlatformParameterVars,
     /// (name, handle, tunable) of the law's parameters.
-    params: Vec<(&'static str, Real, bool)>,
+    params: Vec<(&'static str, ParamVar, bool)>,
     /// Sensor-noise model on the pose inputs: σ translation, σ rotation, seed.
     noise: (Real, Real, Int),
     /// The plant's nominal geometry from the platform parameters (calculated parameters).
     geometry: NominalGeometryVars,
+}
+
+/// A law parameter's variable: Float64, or Int32 for a [`ParamKind::Integer`].
+#[derive(Clone, Copy)]
+enum ParamVar {
+    Real(Real),
+    Int(Int),
+}
+
+impl ParamVar {
+    /// Declares `s` with its FMI type: a Real ≥ 0 with its unit, or an Integer in its range.
+    fn declare(t: &mut TableBuilder, s: &ParamSpec) -> Self {
+        let var = match s.kind {
+            ParamKind::Real => Var::parameter(s.name, s.default).unit(s.unit).min(0.0),
+            ParamKind::Integer { min, max } => Var::parameter(s.name, s.default as i32)
+                .min(f64::from(min))
+                .max(f64::from(max)),
+        };
+        let var = var.describe(s.description);
+        let var = if s.tunable { var.tunable() } else { var };
+        match s.kind {
+            ParamKind::Real => Self::Real(t.real(var)),
+            ParamKind::Integer { .. } => Self::Int(t.int(var)),
+        }
+    }
+
+    /// The value as the law takes it (an Int32 is exact as an f64).
+    fn value(self, v: &Values) -> f64 {
+        match self {
+            Self::Real(h) => v[h],
+            Self::Int(h) => f64::from(v[h]),
+        }
+    }
 }
 
 pub struct ControllerFmu<L: ControllerLaw> {
@@ -108,10 +142,10 @@ const WARN_SATURATION: &str = "force limit reached";
 const WARN_LEG_LENGTHS: &str = "centring without leg lengths";
 
 /// Whether the law's `centring_bandwidth` parameter (if it has one) turns centring on.
-fn law_centring_on(params: &[(&'static str, Real, bool)], v: &Values) -> bool {
+fn law_centring_on(params: &[(&'static str, ParamVar, bool)], v: &Values) -> bool {
     params
         .iter()
-        .any(|(name, h, _)| *name == "centring_bandwidth" && v[*h] > 0.0)
+        .any(|(name, h, _)| *name == "centring_bandwidth" && h.value(v) > 0.0)
 }
 
 fn err(e: ControllerError) -> ModelError {
@@ -183,16 +217,7 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
         let platform = PlatformParameterVars::declare(t);
         let params = L::PARAMETERS
             .iter()
-            .map(|s| {
-                let mut v = Var::parameter(s.name, s.default)
-                    .unit(s.unit)
-                    .describe(s.description)
-                    .min(0.0);
-                if s.tunable {
-                    v = v.tunable();
-                }
-                (s.name, t.real(v), s.tunable)
-            })
+            .map(|s| (s.name, ParamVar::declare(t, s), s.tunable))
             .collect();
         let noise = (
             t.real(
@@ -235,7 +260,7 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
             vars.params
                 .iter()
                 .find(|(n, _, _)| *n == name)
-                .map_or(f64::NAN, |(_, h, _)| v[*h])
+                .map_or(f64::NAN, |(_, h, _)| h.value(v))
         };
         let law = L::build(&platform, &get).map_err(err)?;
         let mut ctrl = Sampled::new(law, t0).map_err(err)?;
@@ -314,8 +339,8 @@ impl<L: ControllerLaw> Model for ControllerFmu<L> {
 
     fn tunables_changed(&mut self, v: &Values, log: &mut Logger) -> Result<(), ModelError> {
         for (name, h, tunable) in &self.vars.params {
-            if *tunable && self.ctrl.parameter(name) != Some(v[*h]) {
-                self.ctrl.set_tunable(name, v[*h]).map_err(err)?;
+            if *tunable && self.ctrl.parameter(name) != Some(h.value(v)) {
+                self.ctrl.set_tunable(name, h.value(v)).map_err(err)?;
             }
         }
         let unstable = self.ctrl.unstable_tuning();

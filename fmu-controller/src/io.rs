@@ -1,8 +1,8 @@
 //! Inputs and outputs shared by all controllers, under the interface names of `interface.md`.
 //!
 //! Every controller holds the same [`Inputs`] record (measured pose, reference pose, measured
-//! velocity, measured leg lengths); each declares in [`crate::SampleLaw::INPUTS`] which of them it reads, so its FMU
-//! exposes exactly those. Outputs are the six leg forces.
+//! velocity, measured leg lengths); each declares in `SampleLaw::INPUTS` (module `sampled`) which of them it
+//! reads, so its FMU exposes exactly those. Outputs are the six leg forces.
 
 /// DOF count (x y z rx ry rz) and leg count.
 pub const DOF: usize = 6;
@@ -32,7 +32,7 @@ pub const VELOCITY_INPUTS: [&str; DOF] = [
 ];
 
 /// Measured leg lengths (the plant outputs of the same names), m: the stroke-centring
-/// measurement ([`crate::centring`]) of the LADRC and the PD.
+/// measurement (module `centring`) of the LADRC and the PD.
 pub const LEG_LENGTH_INPUTS: [&str; DOF] = [
     "leg_length_1",
     "leg_length_2",
@@ -44,32 +44,23 @@ pub const LEG_LENGTH_INPUTS: [&str; DOF] = [
 
 /// All inputs in [`Inputs::get`]/[`Inputs::set`] index order: pose, reference, velocity, leg
 /// lengths.
-pub const INPUT_NAMES: [&str; 4 * DOF] = [
-    "payload_x",
-    "payload_y",
-    "payload_z",
-    "payload_rx",
-    "payload_ry",
-    "payload_rz",
-    "ref_x",
-    "ref_y",
-    "ref_z",
-    "ref_rx",
-    "ref_ry",
-    "ref_rz",
-    "payload_vx",
-    "payload_vy",
-    "payload_vz",
-    "payload_wx",
-    "payload_wy",
-    "payload_wz",
-    "leg_length_1",
-    "leg_length_2",
-    "leg_length_3",
-    "leg_length_4",
-    "leg_length_5",
-    "leg_length_6",
-];
+pub const INPUT_NAMES: [&str; 4 * DOF] = concat([
+    POSE_INPUTS,
+    REFERENCE_INPUTS,
+    VELOCITY_INPUTS,
+    LEG_LENGTH_INPUTS,
+]);
+
+/// The four groups of names one after the other.
+const fn concat(groups: [[&'static str; DOF]; 4]) -> [&'static str; 4 * DOF] {
+    let mut out = [""; 4 * DOF];
+    let mut i = 0;
+    while i < 4 * DOF {
+        out[i] = groups[i / DOF][i % DOF];
+        i += 1;
+    }
+    out
+}
 
 /// Output names: actuator force along leg i, N, positive extends the leg.
 pub const OUTPUT_NAMES: [&str; DOF] = [
@@ -150,7 +141,7 @@ impl Sample {
 
 /// Clamp each force to ±`limit`; returns the clamped forces and the saturation mask.
 ///
-/// A NaN force stays NaN (no panic); [`crate::Sampled::do_step`] refuses non-finite inputs
+/// A NaN force stays NaN (no panic); `Sampled::do_step` refuses non-finite inputs
 /// before they can reach the state.
 #[must_use]
 pub fn clamp_forces(forces: &[f64; DOF], limit: f64) -> ([f64; DOF], u8) {

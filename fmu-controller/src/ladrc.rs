@@ -27,9 +27,11 @@ use crate::centring::{CentringParams, CentringSlot, CentringSlotState, CENTRING_
 use crate::decoupling::Decoupling;
 use crate::error::{positive, ControllerError};
 use crate::eso::{EsoDiscretisation, EsoState, MeasurementHold};
-use crate::io::{clamp_forces, Inputs, Sample, DOF};
-use crate::sampled::{write_f64s, ParamSpec, SampleLaw, Sampled, WordReader};
+use crate::io::{Inputs, Sample, DOF};
+use crate::params::{gains, not_tunable, omega_c, ParamSpec, FORCE_LIMIT, SAMPLE_PERIOD, XI};
+use crate::sampled::{SampleLaw, Sampled};
 use crate::stability::UnstableTuning;
+use crate::words::{write_f64s, WordReader};
 
 /// LADRC parameters (interface names; the platform parameters come separately).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -70,48 +72,12 @@ impl Default for LadrcParams {
 
 /// Parameter table of the LADRC.
 pub const LADRC_PARAMETERS: &[ParamSpec] = &[
-    ParamSpec {
-        name: "sample_period",
-        unit: "s",
-        default: 1e-4,
-        tunable: false,
-        description: "controller sample period T",
-    },
-    ParamSpec {
-        name: "force_limit",
-        unit: "N",
-        default: 100.0,
-        tunable: false,
-        description: "actuator force limit per leg (the observer sees the applied force)",
-    },
-    ParamSpec {
-        name: "omega_o",
-        unit: "rad/s",
-        default: 1000.0,
-        tunable: true,
-        description: "observer bandwidth",
-    },
-    ParamSpec {
-        name: "omega_c",
-        unit: "rad/s",
-        default: 100.0,
-        tunable: true,
-        description: "control bandwidth: k_p = omega_c^2, k_d = 2 xi omega_c",
-    },
-    ParamSpec {
-        name: "xi",
-        unit: "1",
-        default: 1.0,
-        tunable: false,
-        description: "damping ratio of the closed loop",
-    },
-    ParamSpec {
-        name: "b0",
-        unit: "1",
-        default: 1.0,
-        tunable: true,
-        description: "control gain estimate",
-    },
+    SAMPLE_PERIOD,
+    FORCE_LIMIT.describe("actuator force limit per leg (the observer sees the applied force)"),
+    ParamSpec::real("omega_o", "rad/s", 1000.0, "observer bandwidth").tunable(),
+    omega_c(100.0),
+    XI,
+    ParamSpec::real("b0", "1", 1.0, "control gain estimate").tunable(),
     CENTRING_PARAMETERS[0],
     CENTRING_PARAMETERS[1],
     CENTRING_PARAMETERS[2],
@@ -136,38 +102,36 @@ impl LadrcParams {
         Ok(())
     }
 
-    /// Value by interface name.
-    #[must_use]
-    pub fn get(&self, name: &str) -> Option<f64> {
+    /// The `f64` field of an interface name (one list for [`Self::get`] and [`Self::set`]).
+    fn slot(&mut self, name: &str) -> Option<&mut f64> {
         Some(match name {
-            "sample_period" => self.sample_period,
-            "force_limit" => self.force_limit,
-            "omega_o" => self.omega_o,
-            "omega_c" => self.omega_c,
-            "xi" => self.xi,
-            "b0" => self.b0,
-            _ => return self.centring.get(name),
-        })
-    }
-
-    /// Set by interface name (before initialization; validate the whole set afterwards).
-    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ControllerError> {
-        let slot = match name {
             "sample_period" => &mut self.sample_period,
             "force_limit" => &mut self.force_limit,
             "omega_o" => &mut self.omega_o,
             "omega_c" => &mut self.omega_c,
             "xi" => &mut self.xi,
             "b0" => &mut self.b0,
-            _ => {
-                return match self.centring.set(name, value)? {
-                    true => Ok(()),
-                    false => Err(ControllerError::UnknownParameter(name.into())),
-                }
-            }
-        };
-        *slot = value;
-        Ok(())
+            _ => return None,
+        })
+    }
+
+    /// Value by interface name.
+    #[must_use]
+    pub fn get(&self, name: &str) -> Option<f64> {
+        let mut p = *self;
+        p.slot(name).map(|x| *x).or_else(|| self.centring.get(name))
+    }
+
+    /// Set by interface name (before initialization; validate the whole set afterwards).
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ControllerError> {
+        if let Some(x) = self.slot(name) {
+            *x = value;
+            return Ok(());
+        }
+        match self.centring.set(name, value)? {
+            true => Ok(()),
+            false => Err(ControllerError::UnknownParameter(name.into())),
+        }
     }
 }
 
@@ -337,12 +301,6 @@ impl Ladrc {
     }
 }
 
-/// k_p = ω_c², k_d = 2ξω_c (eq. 37).
-#[must_use]
-pub(crate) fn gains(omega_c: f64, xi: f64) -> (f64, f64) {
-    (omega_c * omega_c, 2.0 * xi * omega_c)
-}
-
 impl SampleLaw for Ladrc {
     type State = LadrcState;
     const MODEL_NAME: &'static str = "LadrcController";
@@ -356,19 +314,8 @@ impl SampleLaw for Ladrc {
 
     #[inline]
     fn evaluate(&self, inputs: &Inputs) -> Sample {
-        let u = self.law(inputs);
-        let (forces, saturated) =
-            clamp_forces(&self.decoupling.leg_forces(&u), self.params.force_limit);
-        let virtual_control = if saturated == 0 {
-            u
-        } else {
-            self.decoupling.virtual_control(&forces)
-        };
-        Sample {
-            forces,
-            virtual_control,
-            saturated,
-        }
+        self.decoupling
+            .sample(&self.law(inputs), self.params.force_limit)
     }
 
     fn unstable_tuning(&self) -> Option<UnstableTuning> {
@@ -436,13 +383,7 @@ impl SampleLaw for Ladrc {
             "omega_o" => self.set_omega_o(value),
             "omega_c" => self.set_omega_c(value),
             "b0" => self.set_b0(value),
-            "sample_period" => Err(ControllerError::NotTunable("sample_period")),
-            "force_limit" => Err(ControllerError::NotTunable("force_limit")),
-            "xi" => Err(ControllerError::NotTunable("xi")),
-            "centring_bandwidth" => Err(ControllerError::NotTunable("centring_bandwidth")),
-            "centring_order" => Err(ControllerError::NotTunable("centring_order")),
-            "centring_damping" => Err(ControllerError::NotTunable("centring_damping")),
-            _ => Err(ControllerError::UnknownParameter(name.into())),
+            _ => Err(not_tunable(Self::PARAMETERS, name)),
         }
     }
 

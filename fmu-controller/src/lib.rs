@@ -26,15 +26,17 @@ pub mod fmi;
 pub mod io;
 pub mod ladrc;
 pub mod noise;
+pub mod params;
 pub mod passive;
 pub mod pd;
 pub mod sampled;
 pub mod stability;
+pub mod words;
 
 pub use centring::{CentringParams, CentringSlot, CENTRING_PARAMETERS};
 pub use clock::{SampleClock, StepPlan, TIME_TOLERANCE};
 pub use decoupling::Decoupling;
-pub use error::ControllerError;
+pub use error::{non_negative, positive, ControllerError};
 pub use eso::{Eso, EsoDiscretisation, EsoState, MeasurementHold};
 pub use io::{
     clamp_forces, Inputs, Sample, DOF, INPUT_NAMES, LEG_LENGTH_INPUTS, OUTPUT_NAMES, POSE_INPUTS,
@@ -42,7 +44,9 @@ pub use io::{
 };
 pub use ladrc::{Ladrc, LadrcController, LadrcParams, LadrcState, LADRC_PARAMETERS};
 pub use noise::SensorNoise;
+pub use params::{ParamKind, ParamSpec};
 pub use passive::{Passive, PassiveController, PassiveParams, PassiveState, PASSIVE_PARAMETERS};
 pub use pd::{Pd, PdController, PdParams, PdState, PD_PARAMETERS};
-pub use sampled::{ParamSpec, SampleLaw, Sampled, Saturation, Snapshot, WordReader};
+pub use sampled::{SampleLaw, Sampled, Saturation, Snapshot};
 pub use stability::UnstableTuning;
+pub use words::{write_f64s, WordReader};

@@ -19,7 +19,9 @@ use nalgebra::{Matrix6, Vector6};
 
 use crate::error::{non_negative, positive, ControllerError};
 use crate::io::{clamp_forces, Inputs, Sample, DOF};
-use crate::sampled::{ParamSpec, SampleLaw, Sampled, WordReader};
+use crate::params::{not_tunable, ParamSpec, FORCE_LIMIT, SAMPLE_PERIOD};
+use crate::sampled::{SampleLaw, Sampled};
+use crate::words::WordReader;
 
 /// Passive controller parameters (interface names).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,27 +46,14 @@ impl Default for PassiveParams {
 
 /// Parameter table of the passive controller.
 pub const PASSIVE_PARAMETERS: &[ParamSpec] = &[
-    ParamSpec {
-        name: "sample_period",
-        unit: "s",
-        default: 1e-4,
-        tunable: false,
-        description: "controller sample period T",
-    },
-    ParamSpec {
-        name: "force_limit",
-        unit: "N",
-        default: 100.0,
-        tunable: false,
-        description: "actuator force limit per leg",
-    },
-    ParamSpec {
-        name: "skyhook_damping",
-        unit: "N.s/m",
-        default: 0.0,
-        tunable: false,
-        description: "skyhook damping per leg along the leg direction; 0 gives zero force",
-    },
+    SAMPLE_PERIOD,
+    FORCE_LIMIT,
+    ParamSpec::real(
+        "skyhook_damping",
+        "N.s/m",
+        0.0,
+        "skyhook damping per leg along the leg direction; 0 gives zero force",
+    ),
 ];
 
 impl PassiveParams {
@@ -76,27 +65,30 @@ impl PassiveParams {
         Ok(())
     }
 
-    /// Value by interface name.
-    #[must_use]
-    pub fn get(&self, name: &str) -> Option<f64> {
+    /// The `f64` field of an interface name (one list for [`Self::get`] and [`Self::set`]).
+    fn slot(&mut self, name: &str) -> Option<&mut f64> {
         Some(match name {
-            "sample_period" => self.sample_period,
-            "force_limit" => self.force_limit,
-            "skyhook_damping" => self.skyhook_damping,
+            "sample_period" => &mut self.sample_period,
+            "force_limit" => &mut self.force_limit,
+            "skyhook_damping" => &mut self.skyhook_damping,
             _ => return None,
         })
     }
 
+    /// Value by interface name.
+    #[must_use]
+    pub fn get(&self, name: &str) -> Option<f64> {
+        let mut p = *self;
+        p.slot(name).map(|x| *x)
+    }
+
     /// Set by interface name (before initialization).
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), ControllerError> {
-        let slot = match name {
-            "sample_period" => &mut self.sample_period,
-            "force_limit" => &mut self.force_limit,
-            "skyhook_damping" => &mut self.skyhook_damping,
-            _ => return Err(ControllerError::UnknownParameter(name.into())),
-        };
-        *slot = value;
-        Ok(())
+        if let Some(x) = self.slot(name) {
+            *x = value;
+            return Ok(());
+        }
+        Err(ControllerError::UnknownParameter(name.into()))
     }
 }
 
@@ -192,12 +184,7 @@ impl SampleLaw for Passive {
     }
 
     fn set_tunable(&mut self, name: &str, _value: f64) -> Result<(), ControllerError> {
-        match name {
-            "sample_period" => Err(ControllerError::NotTunable("sample_period")),
-            "force_limit" => Err(ControllerError::NotTunable("force_limit")),
-            "skyhook_damping" => Err(ControllerError::NotTunable("skyhook_damping")),
-            _ => Err(ControllerError::UnknownParameter(name.into())),
-        }
+        Err(not_tunable(Self::PARAMETERS, name))
     }
 
     fn write_state(_s: &PassiveState, _out: &mut Vec<u64>) {}

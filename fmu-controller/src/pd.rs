@@ -24,10 +24,11 @@
 use crate::centring::{CentringParams, CentringSlot, CentringSlotState, CENTRING_PARAMETERS};
 use crate::decoupling::Decoupling;
 use crate::error::{positive, ControllerError};
-use crate::io::{clamp_forces, Inputs, Sample, DOF};
-use crate::ladrc::gains;
-use crate::sampled::{write_f64s, ParamSpec, SampleLaw, Sampled, WordReader};
+use crate::io::{Inputs, Sample, DOF};
+use crate::params::{gains, not_tunable, omega_c, ParamSpec, FORCE_LIMIT, SAMPLE_PERIOD, XI};
+use crate::sampled::{SampleLaw, Sampled};
 use crate::stability::UnstableTuning;
+use crate::words::{write_f64s, WordReader};
 
 /// PD parameters (interface names).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,34 +59,10 @@ impl Default for PdParams {
 
 /// Parameter table of the PD controller.
 pub const PD_PARAMETERS: &[ParamSpec] = &[
-    ParamSpec {
-        name: "sample_period",
-        unit: "s",
-        default: 1e-4,
-        tunable: false,
-        description: "controller sample period T",
-    },
-    ParamSpec {
-        name: "force_limit",
-        unit: "N",
-        default: 100.0,
-        tunable: false,
-        description: "actuator force limit per leg",
-    },
-    ParamSpec {
-        name: "omega_c",
-        unit: "rad/s",
-        default: 30.0,
-        tunable: true,
-        description: "control bandwidth: k_p = omega_c^2, k_d = 2 xi omega_c",
-    },
-    ParamSpec {
-        name: "xi",
-        unit: "1",
-        default: 1.0,
-        tunable: false,
-        description: "damping ratio of the closed loop",
-    },
+    SAMPLE_PERIOD,
+    FORCE_LIMIT,
+    omega_c(30.0),
+    XI,
     CENTRING_PARAMETERS[0],
     CENTRING_PARAMETERS[1],
     CENTRING_PARAMETERS[2],
@@ -102,34 +79,34 @@ impl PdParams {
         Ok(())
     }
 
-    /// Value by interface name.
-    #[must_use]
-    pub fn get(&self, name: &str) -> Option<f64> {
+    /// The `f64` field of an interface name (one list for [`Self::get`] and [`Self::set`]).
+    fn slot(&mut self, name: &str) -> Option<&mut f64> {
         Some(match name {
-            "sample_period" => self.sample_period,
-            "force_limit" => self.force_limit,
-            "omega_c" => self.omega_c,
-            "xi" => self.xi,
-            _ => return self.centring.get(name),
-        })
-    }
-
-    /// Set by interface name (before initialization).
-    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ControllerError> {
-        let slot = match name {
             "sample_period" => &mut self.sample_period,
             "force_limit" => &mut self.force_limit,
             "omega_c" => &mut self.omega_c,
             "xi" => &mut self.xi,
-            _ => {
-                return match self.centring.set(name, value)? {
-                    true => Ok(()),
-                    false => Err(ControllerError::UnknownParameter(name.into())),
-                }
-            }
-        };
-        *slot = value;
-        Ok(())
+            _ => return None,
+        })
+    }
+
+    /// Value by interface name.
+    #[must_use]
+    pub fn get(&self, name: &str) -> Option<f64> {
+        let mut p = *self;
+        p.slot(name).map(|x| *x).or_else(|| self.centring.get(name))
+    }
+
+    /// Set by interface name (before initialization).
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ControllerError> {
+        if let Some(x) = self.slot(name) {
+            *x = value;
+            return Ok(());
+        }
+        match self.centring.set(name, value)? {
+            true => Ok(()),
+            false => Err(ControllerError::UnknownParameter(name.into())),
+        }
     }
 }
 
@@ -251,19 +228,8 @@ impl SampleLaw for Pd {
 
     #[inline]
     fn evaluate(&self, inputs: &Inputs) -> Sample {
-        let u = self.law(inputs);
-        let (forces, saturated) =
-            clamp_forces(&self.decoupling.leg_forces(&u), self.params.force_limit);
-        let virtual_control = if saturated == 0 {
-            u
-        } else {
-            self.decoupling.virtual_control(&forces)
-        };
-        Sample {
-            forces,
-            virtual_control,
-            saturated,
-        }
+        self.decoupling
+            .sample(&self.law(inputs), self.params.force_limit)
     }
 
     fn unstable_tuning(&self) -> Option<UnstableTuning> {
@@ -305,13 +271,7 @@ impl SampleLaw for Pd {
     fn set_tunable(&mut self, name: &str, value: f64) -> Result<(), ControllerError> {
         match name {
             "omega_c" => self.set_omega_c(value),
-            "sample_period" => Err(ControllerError::NotTunable("sample_period")),
-            "force_limit" => Err(ControllerError::NotTunable("force_limit")),
-            "xi" => Err(ControllerError::NotTunable("xi")),
-            "centring_bandwidth" => Err(ControllerError::NotTunable("centring_bandwidth")),
-            "centring_order" => Err(ControllerError::NotTunable("centring_order")),
-            "centring_damping" => Err(ControllerError::NotTunable("centring_damping")),
-            _ => Err(ControllerError::UnknownParameter(name.into())),
+            _ => Err(not_tunable(Self::PARAMETERS, name)),
         }
     }
 

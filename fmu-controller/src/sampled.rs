@@ -36,31 +36,19 @@
 //! Cost: one sample of the LADRC is a few hundred flops on stack arrays; nothing allocates
 //! except snapshot serialisation.
 
-use crate::noise::SensorNoise;
-use crate::stability::UnstableTuning;
 use std::fmt::Debug;
 
 use crate::clock::{SampleClock, StepPlan};
 use crate::error::ControllerError;
 use crate::io::{Inputs, Sample, DOF, INPUT_NAMES};
+use crate::noise::SensorNoise;
+use crate::stability::UnstableTuning;
+// Re-exported here, where the trait's signatures use them (the paths laws were written against).
+pub use crate::params::ParamSpec;
+pub use crate::words::{write_f64s, WordReader};
 
-/// Description of one controller-specific parameter, for the FMU wrappers.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ParamSpec {
-    /// Interface name.
-    pub name: &'static str,
-    /// SI unit as written in the model description ("1" for dimensionless).
-    pub unit: &'static str,
-    /// Default value.
-    pub default: f64,
-    /// Tunable between steps (FMI 2.0 variability tunable; FMI 3.0 tunable in step mode).
-    pub tunable: bool,
-    /// One-line description.
-    pub description: &'static str,
-}
-
-/// What a controller does at one sample instant. Implemented by [`crate::Ladrc`],
-/// [`crate::Pd`] and [`crate::Passive`].
+/// What a controller does at one sample instant. Implemented by the LADRC, the PD and the
+/// passive law (modules `ladrc`, `pd`, `passive`, a layer above this one).
 pub trait SampleLaw {
     /// The law's own state (observer, tunable parameters): plain data.
     type State: Copy + PartialEq + Debug;
@@ -119,57 +107,6 @@ pub struct Snapshot<S> {
     pub at_sample: bool,
     /// The law's state.
     pub law: S,
-}
-
-/// Reads words back in order; every read is checked.
-#[derive(Debug)]
-pub struct WordReader<'a> {
-    words: &'a [u64],
-    pos: usize,
-}
-
-impl<'a> WordReader<'a> {
-    /// Reader over `words`.
-    #[must_use]
-    pub fn new(words: &'a [u64]) -> Self {
-        Self { words, pos: 0 }
-    }
-
-    /// Next raw word.
-    pub fn word(&mut self) -> Result<u64, ControllerError> {
-        let w = self
-            .words
-            .get(self.pos)
-            .copied()
-            .ok_or_else(|| ControllerError::Snapshot("truncated".into()))?;
-        self.pos += 1;
-        Ok(w)
-    }
-
-    /// Next f64 (bit pattern).
-    pub fn f64(&mut self) -> Result<f64, ControllerError> {
-        self.word().map(f64::from_bits)
-    }
-
-    /// Next N f64s.
-    pub fn f64s<const N: usize>(&mut self) -> Result<[f64; N], ControllerError> {
-        let mut out = [0.0; N];
-        for x in &mut out {
-            *x = self.f64()?;
-        }
-        Ok(out)
-    }
-
-    /// Whether every word was consumed.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.pos == self.words.len()
-    }
-}
-
-/// Append f64s bit-exactly.
-pub fn write_f64s(out: &mut Vec<u64>, xs: &[f64]) {
-    out.extend(xs.iter().map(|x| x.to_bits()));
 }
 
 /// Format tag of serialized snapshots (version 2: with the sample-instant flag).

@@ -33,6 +33,7 @@
 //! legs' ≈ 100 rad/s), so the boundaries agree closely.
 
 use crate::eso::{EsoDiscretisation, EsoState};
+use crate::params::gains;
 use nalgebra::{DMatrix, Matrix6};
 use std::fmt;
 
@@ -193,7 +194,7 @@ pub fn spectral_radius(m: &DMatrix<f64>) -> f64 {
 /// Check of a LADRC tuning: `Some` when it is outside the stable range.
 #[must_use]
 pub fn check_ladrc(disc: &EsoDiscretisation, omega_c: f64, xi: f64) -> Option<UnstableTuning> {
-    let (kp, kd) = crate::ladrc::gains(omega_c, xi);
+    let (kp, kd) = gains(omega_c, xi);
     let rho = ladrc_spectral_radius(disc, kp, kd);
     // A NaN radius (never expected from finite matrices) counts as unstable: warn rather
     // than stay silent.
@@ -270,7 +271,7 @@ mod tests {
     #[test]
     fn paper_tuning_is_stable_and_its_radius_matches_the_design_poles() {
         let disc = EsoDiscretisation::new(1000.0, 1e-4, 1.0).unwrap();
-        let (kp, kd) = crate::ladrc::gains(100.0, 1.0);
+        let (kp, kd) = gains(100.0, 1.0);
         let rho = ladrc_spectral_radius(&disc, kp, kd);
         // With b0 = b the observer and the control poles separate: the slowest are the
         // double control pole e^{−ω_c T}.

@@ -31,3 +31,15 @@ fn warnings_for_saturation_and_an_unstable_tuning() {
     // ω_o = 1e6 rad/s: ω_o·T = 100, far beyond the stable ω_o·T < 10.58 at ω_c·T = 0.01.
     controller::warnings::<Ladrc>(&[("omega_o", 1e6)], "omega_o", 1000.0, 2e5);
 }
+
+#[test]
+fn centring_order_is_an_integer_parameter() {
+    // Centring on, so the order acts (the test plant gives no leg lengths: both sides hold the
+    // nominal pose the same way; the core tests cover the order's effect).
+    controller::integer_parameter::<Ladrc>(
+        "centring_order",
+        2,
+        (2, 3),
+        &[("centring_bandwidth", 2.0 * std::f64::consts::PI * 0.5)],
+    );
+}

@@ -31,3 +31,15 @@ fn warnings_for_saturation_and_an_unstable_tuning() {
     // ω_c·T = 1.5 > 1/ξ = 1: unstable.
     controller::warnings::<Pd>(&[("omega_c", 1.5e4)], "omega_c", 30.0, 1.2e4);
 }
+
+#[test]
+fn centring_order_is_an_integer_parameter() {
+    // Centring on, so the order acts (the test plant gives no leg lengths: both sides hold the
+    // nominal pose the same way; the core tests cover the order's effect).
+    controller::integer_parameter::<Pd>(
+        "centring_order",
+        2,
+        (2, 3),
+        &[("centring_bandwidth", 2.0 * std::f64::consts::PI * 0.5)],
+    );
+}

@@ -379,3 +379,70 @@ pub fn warnings<L: ControllerLaw>(
         assert!(l.fmu.warnings()[0].contains("after a change of a tunable parameter"));
     }
 }
+
+/// FMI status Error (both versions).
+const ERROR: std::ffi::c_int = 3;
+
+/// A whole-number parameter `name` (default `start`, range `lo..=hi`): declared Int32 (FMI 3.0)
+/// / Integer (FMI 2.0) without a unit; set and read back with fmi2SetInteger / fmi3SetInt32 in
+/// initialization mode; a value outside the range and a real setter on it refused with Error
+/// and a message naming it; fixed after initialization. Then the FMU at `lo` and at `hi` (with
+/// `extra`) runs in lockstep with the core built from the same values.
+pub fn integer_parameter<L: ControllerLaw>(
+    name: &str,
+    start: i32,
+    (lo, hi): (i32, i32),
+    extra: &[(&str, f64)],
+) {
+    use fmu_export::model_description::{Start, VarType};
+    for ver in VERSIONS {
+        let md = crate::capi::description(ver);
+        let v = md.variables.iter().find(|v| v.name == name).unwrap();
+        assert_eq!(v.var_type, VarType::Int32, "{ver:?}");
+        assert_eq!(v.start, Some(Start::Integer(i64::from(start))), "{ver:?}");
+        assert_eq!((v.min, v.max), (Some(f64::from(lo)), Some(f64::from(hi))));
+        assert_eq!(v.unit, None);
+
+        // Each refusal ends in the error state: a fresh instance for each.
+        let refused = |set: &dyn Fn(&Fmu, u32) -> std::ffi::c_int, what: &str| {
+            let fmu = Fmu::new(ver, "controller");
+            fmu.enter_init(0.0);
+            let vr = fmu.vr(name);
+            assert_eq!(set(&fmu, vr), ERROR, "{ver:?}: {name} {what}");
+            let msgs = fmu.messages();
+            assert!(
+                msgs.iter().any(|(_, m)| m.contains(name)),
+                "{ver:?}: {msgs:?}"
+            );
+            println!("{ver:?} {name} {what}: {:?}", msgs.last().unwrap().1);
+        };
+        refused(&|f, vr| f.set_int(&[vr], &[lo - 1]), "below its range");
+        refused(&|f, vr| f.set_int(&[vr], &[hi + 1]), "above its range");
+        refused(
+            &|f, vr| f.set(&[vr], &[f64::from(hi)]),
+            "through the real setter",
+        );
+        let fmu = Fmu::new(ver, "controller");
+        let vr = fmu.vr(name);
+        fmu.enter_init(0.0);
+        assert_eq!(fmu.get_int(vr), (OK, start), "{ver:?} start value");
+        assert_eq!(fmu.set_int(&[vr], &[hi]), OK, "{:?}", fmu.messages());
+        assert_eq!(fmu.get_int(vr), (OK, hi));
+        assert_eq!(fmu.exit_init(), OK, "{:?}", fmu.messages());
+        assert_eq!(
+            fmu.set_int(&[vr], &[lo]),
+            ERROR,
+            "{ver:?}: fixed after initialization"
+        );
+    }
+    for x in [lo, hi] {
+        let mut params = extra.to_vec();
+        params.push((name, f64::from(x)));
+        let mut l = Lockstep::<L>::new(VERSIONS[0], &params);
+        let mut l3 = Lockstep::<L>::new(VERSIONS[1], &params);
+        for k in 0..2000 {
+            l.step(k as f64 * T, T);
+            l3.step(k as f64 * T, T);
+        }
+    }
+}

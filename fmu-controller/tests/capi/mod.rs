@@ -45,6 +45,8 @@ extern "C" {
     fn fmi2GetReal(c: *mut c_void, vr: *const u32, n: usize, v: *mut f64) -> c_int;
     fn fmi2SetReal(c: *mut c_void, vr: *const u32, n: usize, v: *const f64) -> c_int;
     fn fmi2SetBoolean(c: *mut c_void, vr: *const u32, n: usize, v: *const c_int) -> c_int;
+    fn fmi2GetInteger(c: *mut c_void, vr: *const u32, n: usize, v: *mut c_int) -> c_int;
+    fn fmi2SetInteger(c: *mut c_void, vr: *const u32, n: usize, v: *const c_int) -> c_int;
     fn fmi2DoStep(c: *mut c_void, t: f64, h: f64, nsp: c_int) -> c_int;
     fn fmi2GetFMUstate(c: *mut c_void, s: *mut *mut c_void) -> c_int;
     fn fmi2SetFMUstate(c: *mut c_void, s: *mut c_void) -> c_int;
@@ -88,6 +90,8 @@ extern "C" {
     fn fmi3SetFloat64(c: *mut c_void, vr: *const u32, n: usize, v: *const f64, nv: usize) -> c_int;
     fn fmi3SetBoolean(c: *mut c_void, vr: *const u32, n: usize, v: *const bool, nv: usize)
         -> c_int;
+    fn fmi3GetInt32(c: *mut c_void, vr: *const u32, n: usize, v: *mut i32, nv: usize) -> c_int;
+    fn fmi3SetInt32(c: *mut c_void, vr: *const u32, n: usize, v: *const i32, nv: usize) -> c_int;
     fn fmi3DoStep(
         c: *mut c_void,
         t: f64,
@@ -178,9 +182,11 @@ pub struct Fmu {
     env: *mut c_void,
     _cb: Box<Fmi2Callbacks>,
     vrs: HashMap<String, u32>,
+    /// Names of the Int32 (FMI 2.0 Integer) variables: [`Fmu::init`] sets them as integers.
+    ints: Vec<String>,
 }
 
-fn description(ver: Ver) -> fmu_export::model_description::ModelDescription {
+pub fn description(ver: Ver) -> fmu_export::model_description::ModelDescription {
     let v = if ver == Ver::Two { 2 } else { 3 };
     let xml = unsafe { CStr::from_ptr(fmu_export_model_description(v)) }
         .to_str()
@@ -207,6 +213,12 @@ impl Fmu {
             .variables
             .iter()
             .map(|v| (v.name.clone(), v.value_reference))
+            .collect();
+        let ints = md
+            .variables
+            .iter()
+            .filter(|v| v.var_type == fmu_export::model_description::VarType::Int32)
+            .map(|v| v.name.clone())
             .collect();
         let env = new_log();
         let cname = CString::new(name).unwrap();
@@ -253,6 +265,7 @@ impl Fmu {
             env,
             _cb: cb,
             vrs,
+            ints,
         };
         assert!(!c.is_null(), "instantiation failed: {:?}", f.messages());
         if ver == Ver::Three {
@@ -282,43 +295,60 @@ impl Fmu {
         names.iter().map(|n| self.vr(n)).collect()
     }
 
-    /// Sets `params` in initialization mode and enters step mode at `t0`. Returns the status
-    /// of exiting initialization mode.
+    /// Sets `params` in initialization mode and enters step mode at `t0`: Int32 variables with
+    /// fmi2SetInteger / fmi3SetInt32 (the value must be whole), the others as reals. Returns
+    /// the status of exiting initialization mode.
     pub fn init(&self, t0: f64, params: &[(&str, f64)]) -> c_int {
         self.init_with(t0, params, &[])
     }
 
     /// [`Fmu::init`] with Boolean parameters too.
     pub fn init_with(&self, t0: f64, params: &[(&str, f64)], flags: &[(&str, bool)]) -> c_int {
-        let names: Vec<&str> = params.iter().map(|p| p.0).collect();
-        let values: Vec<f64> = params.iter().map(|p| p.1).collect();
-        let vrs = self.vrs(&names);
-        let set_flags = || {
-            let names: Vec<&str> = flags.iter().map(|p| p.0).collect();
-            let vrs = self.vrs(&names);
-            assert_eq!(
-                self.set_bool(&vrs, &flags.iter().map(|p| p.1).collect::<Vec<_>>()),
-                OK
-            );
-        };
+        self.enter_init(t0);
+        let (ints, reals): (Vec<&(&str, f64)>, Vec<_>) = params
+            .iter()
+            .partition(|p| self.ints.iter().any(|n| n == p.0));
+        let names: Vec<&str> = reals.iter().map(|p| p.0).collect();
+        let values: Vec<f64> = reals.iter().map(|p| p.1).collect();
+        assert_eq!(
+            self.set(&self.vrs(&names), &values),
+            OK,
+            "{:?}",
+            self.messages()
+        );
+        for (name, x) in ints {
+            assert_eq!(x.fract(), 0.0, "{name} is an Int32");
+            let s = self.set_int(&[self.vr(name)], &[*x as i32]);
+            assert_eq!(s, OK, "{:?}", self.messages());
+        }
+        let names: Vec<&str> = flags.iter().map(|p| p.0).collect();
+        let values: Vec<bool> = flags.iter().map(|p| p.1).collect();
+        assert_eq!(self.set_bool(&self.vrs(&names), &values), OK);
+        self.exit_init()
+    }
+
+    /// Sets up the experiment at `t0` and enters initialization mode (asserted OK).
+    pub fn enter_init(&self, t0: f64) {
         unsafe {
             match self.ver {
                 Ver::Two => {
                     assert_eq!(fmi2SetupExperiment(self.c, 0, 0.0, t0, 0, 0.0), OK);
                     assert_eq!(fmi2EnterInitializationMode(self.c), OK);
-                    assert_eq!(self.set(&vrs, &values), OK, "{:?}", self.messages());
-                    set_flags();
-                    fmi2ExitInitializationMode(self.c)
                 }
-                Ver::Three => {
-                    assert_eq!(
-                        fmi3EnterInitializationMode(self.c, false, 0.0, t0, false, 0.0),
-                        OK
-                    );
-                    assert_eq!(self.set(&vrs, &values), OK, "{:?}", self.messages());
-                    set_flags();
-                    fmi3ExitInitializationMode(self.c)
-                }
+                Ver::Three => assert_eq!(
+                    fmi3EnterInitializationMode(self.c, false, 0.0, t0, false, 0.0),
+                    OK
+                ),
+            }
+        }
+    }
+
+    /// Exits initialization mode into step mode; the status.
+    pub fn exit_init(&self) -> c_int {
+        unsafe {
+            match self.ver {
+                Ver::Two => fmi2ExitInitializationMode(self.c),
+                Ver::Three => fmi3ExitInitializationMode(self.c),
             }
         }
     }
@@ -331,6 +361,28 @@ impl Fmu {
                 Ver::Three => fmi3SetFloat64(self.c, vr.as_ptr(), vr.len(), v.as_ptr(), v.len()),
             }
         }
+    }
+
+    /// fmi2SetInteger / fmi3SetInt32.
+    pub fn set_int(&self, vr: &[u32], v: &[i32]) -> c_int {
+        unsafe {
+            match self.ver {
+                Ver::Two => fmi2SetInteger(self.c, vr.as_ptr(), vr.len(), v.as_ptr()),
+                Ver::Three => fmi3SetInt32(self.c, vr.as_ptr(), vr.len(), v.as_ptr(), v.len()),
+            }
+        }
+    }
+
+    /// fmi2GetInteger / fmi3GetInt32 of one variable; (status, value).
+    pub fn get_int(&self, vr: u32) -> (c_int, i32) {
+        let mut out = [0i32];
+        let s = unsafe {
+            match self.ver {
+                Ver::Two => fmi2GetInteger(self.c, &vr, 1, out.as_mut_ptr()),
+                Ver::Three => fmi3GetInt32(self.c, &vr, 1, out.as_mut_ptr(), 1),
+            }
+        };
+        (s, out[0])
     }
 
     /// fmi2SetBoolean / fmi3SetBoolean.

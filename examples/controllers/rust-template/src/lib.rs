@@ -17,41 +17,34 @@
 //! to inertial space ("skyhook"), which pass nothing from the base. H_p comes from the platform
 //! parameters the FMU takes under the plant's names (one parameter set feeds both).
 
-use fmu_controller::sampled::{ParamSpec, SampleLaw, WordReader};
-use fmu_controller::{clamp_forces, ControllerError, Inputs, Sample, DOF};
+use fmu_controller::params::{not_tunable, FORCE_LIMIT, SAMPLE_PERIOD};
+use fmu_controller::{
+    clamp_forces, non_negative, positive, write_f64s, ControllerError, Inputs, ParamSpec, Sample,
+    SampleLaw, WordReader, DOF,
+};
 use nalgebra::{Matrix6, Vector6};
 use stewart::PlatformParams;
 
-/// The law's parameters (the FMU's parameters beside the platform ones), in [`PARAMETERS`] order.
+/// The law's parameters (the FMU's parameters beside the platform ones): the two every
+/// controller has, then the law's own gains. A whole-number parameter would be
+/// `ParamSpec::integer(name, default, (min, max), description)` (an FMI Integer / Int32).
 const PARAMETERS: &[ParamSpec] = &[
-    ParamSpec {
-        name: "sample_period",
-        unit: "s",
-        default: 1e-4,
-        tunable: false,
-        description: "controller sample period T",
-    },
-    ParamSpec {
-        name: "force_limit",
-        unit: "N",
-        default: 100.0,
-        tunable: false,
-        description: "actuator force limit per leg",
-    },
-    ParamSpec {
-        name: "leg_kp",
-        unit: "N/m",
-        default: 3000.0,
-        tunable: true,
-        description: "stiffness from each top joint to inertial space, along its leg",
-    },
-    ParamSpec {
-        name: "leg_kd",
-        unit: "N.s/m",
-        default: 200.0,
-        tunable: true,
-        description: "damping from each top joint to inertial space, along its leg",
-    },
+    SAMPLE_PERIOD,
+    FORCE_LIMIT,
+    ParamSpec::real(
+        "leg_kp",
+        "N/m",
+        3000.0,
+        "stiffness from each top joint to inertial space, along its leg",
+    )
+    .tunable(),
+    ParamSpec::real(
+        "leg_kd",
+        "N.s/m",
+        200.0,
+        "damping from each top joint to inertial space, along its leg",
+    )
+    .tunable(),
 ];
 
 /// Indices into [`fmu_controller::INPUT_NAMES`] the law reads: the pose (0..6) and the velocity
@@ -77,18 +70,6 @@ pub struct LegDamper {
     hp_t: Matrix6<f64>,
 }
 
-fn check(name: &'static str, v: f64) -> Result<f64, ControllerError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(ControllerError::InvalidParameter {
-            name,
-            value: v,
-            requirement: "must be finite and >= 0",
-        })
-    }
-}
-
 impl LegDamper {
     /// The law for a platform, parameters by name (`param` gives each of [`PARAMETERS`]).
     pub fn new(
@@ -97,21 +78,12 @@ impl LegDamper {
     ) -> Result<Self, ControllerError> {
         let hp =
             stewart::nominal_h_p(platform).map_err(|e| ControllerError::Platform(e.to_string()))?;
-        let sample_period = param("sample_period");
-        let force_limit = param("force_limit");
-        if !(sample_period.is_finite() && sample_period > 0.0) {
-            return Err(ControllerError::InvalidParameter {
-                name: "sample_period",
-                value: sample_period,
-                requirement: "must be finite and > 0",
-            });
-        }
         Ok(Self {
-            sample_period,
-            force_limit: check("force_limit", force_limit)?,
+            sample_period: positive("sample_period", param("sample_period"))?,
+            force_limit: non_negative("force_limit", param("force_limit"))?,
             gains: Gains {
-                kp: check("leg_kp", param("leg_kp"))?,
-                kd: check("leg_kd", param("leg_kd"))?,
+                kp: non_negative("leg_kp", param("leg_kp"))?,
+                kd: non_negative("leg_kd", param("leg_kd"))?,
             },
             hp_t: hp.transpose(),
         })
@@ -172,17 +144,15 @@ impl SampleLaw for LegDamper {
 
     fn set_tunable(&mut self, name: &str, value: f64) -> Result<(), ControllerError> {
         match name {
-            "leg_kp" => self.gains.kp = check("leg_kp", value)?,
-            "leg_kd" => self.gains.kd = check("leg_kd", value)?,
-            "sample_period" => return Err(ControllerError::NotTunable("sample_period")),
-            "force_limit" => return Err(ControllerError::NotTunable("force_limit")),
-            _ => return Err(ControllerError::UnknownParameter(name.into())),
+            "leg_kp" => self.gains.kp = non_negative("leg_kp", value)?,
+            "leg_kd" => self.gains.kd = non_negative("leg_kd", value)?,
+            _ => return Err(not_tunable(PARAMETERS, name)),
         }
         Ok(())
     }
 
     fn write_state(state: &Gains, out: &mut Vec<u64>) {
-        fmu_controller::sampled::write_f64s(out, &[state.kp, state.kd]);
+        write_f64s(out, &[state.kp, state.kd]);
     }
 
     fn read_state(words: &mut WordReader<'_>) -> Result<Gains, ControllerError> {
