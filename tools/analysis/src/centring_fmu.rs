@@ -101,18 +101,24 @@ impl CentredFmuLoop {
         set(&mut c, &self.ctrl, &controller_parameters(&self.case))?;
         let cp = [
             ("centring_bandwidth", self.centring.bandwidth),
-            ("centring_order", f64::from(self.centring.order)),
             ("centring_damping", self.centring.damping),
         ];
+        let missing =
+            |n: &str| format!("{}: no parameter `{n}` (rebuild the FMUs)", self.ctrl.file);
         for (n, _) in &cp {
             if self.ctrl.variable(n).is_none() {
-                return Err(format!(
-                    "{}: no parameter `{n}` (rebuild the FMUs)",
-                    self.ctrl.file
-                ));
+                return Err(missing(n));
             }
         }
         set(&mut c, &self.ctrl, &cp)?;
+        // An Int32 (FMI 2.0 Integer) parameter.
+        let order = self
+            .ctrl
+            .variable("centring_order")
+            .ok_or_else(|| missing("centring_order"))?;
+        let value = i32::try_from(self.centring.order).map_err(|e| e.to_string())?;
+        c.set_integer(&[order.value_reference], &[value])
+            .map_err(|e| e.to_string())?;
         for i in [&mut p, &mut c] {
             i.enter_initialization_mode(None, 0.0, None).map_err(e)?;
             i.exit_initialization_mode().map_err(e)?;

@@ -193,7 +193,10 @@ fn literal_for(kind: ValueKind, lit: &Literal) -> std::result::Result<Literal, S
     Ok(match (kind, lit) {
         (ValueKind::Real, Literal::Real(x)) => Literal::Real(*x),
         (ValueKind::Real, Literal::Integer(i)) => Literal::Real(*i as f64),
-        (ValueKind::Integer, Literal::Integer(i)) => Literal::Integer(*i),
+        (ValueKind::Integer, Literal::Integer(i)) => match i32::try_from(*i) {
+            Ok(_) => Literal::Integer(*i),
+            Err(_) => return Err(format!("{i} is outside the Int32 range of the variable")),
+        },
         (ValueKind::Boolean, Literal::Boolean(b)) => Literal::Boolean(*b),
         (ValueKind::String, Literal::String(s)) => Literal::String(s.clone()),
         (k, l) => {
@@ -219,9 +222,9 @@ fn parse_value(kind: ValueKind, s: &str) -> std::result::Result<Literal, String>
             .ok_or_else(|| format!("'{s}' is not a number")),
         ValueKind::Integer => s
             .trim()
-            .parse()
-            .map(Literal::Integer)
-            .map_err(|_| format!("'{s}' is not an integer")),
+            .parse::<i32>()
+            .map(|i| Literal::Integer(i64::from(i)))
+            .map_err(|_| format!("'{s}' is not an integer (Int32)")),
         ValueKind::Boolean => model_description::parse_bool(s)
             .map(Literal::Boolean)
             .ok_or_else(|| format!("'{s}' is not a boolean (true/false/1/0)")),

@@ -154,9 +154,15 @@ def _literal_for(kind: str, lit_kind: str, value):
         return float(value)
     if kind == REAL and lit_kind == INTEGER:
         return float(value)
+    if kind == lit_kind == INTEGER and not _INT32[0] <= value <= _INT32[1]:
+        raise ValueError(f"{value} is outside the Int32 range of the variable")
     if kind == lit_kind and kind in (INTEGER, BOOLEAN, STRING):
         return value
     raise ValueError(f"type mismatch: a {lit_kind} value for a {kind} variable")
+
+
+#: The range of an FMI 2.0 Integer / FMI 3.0 Int32 (as cosim: a wider value is refused).
+_INT32 = (-2**31, 2**31 - 1)
 
 
 def _parse_value(kind: str, s: str):
@@ -170,9 +176,12 @@ def _parse_value(kind: str, s: str):
         if not t or "_" in t:
             raise ValueError(f"'{s}' is not an integer")
         try:
-            return int(t)
+            i = int(t)
         except ValueError:
-            raise ValueError(f"'{s}' is not an integer") from None
+            raise ValueError(f"'{s}' is not an integer (Int32)") from None
+        if not _INT32[0] <= i <= _INT32[1]:
+            raise ValueError(f"'{s}' is not an integer (Int32)")
+        return i
     if kind == BOOLEAN:
         b = sspmod.parse_bool(s)
         if b is None:
