@@ -154,29 +154,8 @@ fn constant_acceleration_is_held_at_the_predicted_stroke() {
     assert!((-last - 0.5 * a * 400.0).abs() < 0.02 * 0.5 * a * 400.0);
 }
 
-mod counting {
-    use std::alloc::{GlobalAlloc, Layout, System};
-    use std::cell::Cell;
-    thread_local! {
-        // Per thread: the other tests of this binary allocate on their own threads.
-        pub static ALLOCS: Cell<usize> = const { Cell::new(0) };
-    }
-    pub fn count() -> usize {
-        ALLOCS.with(Cell::get)
-    }
-    pub struct Counting;
-    unsafe impl GlobalAlloc for Counting {
-        unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-            let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
-            unsafe { System.alloc(l) }
-        }
-        unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-            unsafe { System.dealloc(p, l) }
-        }
-    }
-    #[global_allocator]
-    static A: Counting = Counting;
-}
+#[global_allocator]
+static GLOBAL: alloc_counter::Counting = alloc_counter::Counting;
 
 /// A centred controller's steps (the first sample's steady-state start included) allocate
 /// nothing.
@@ -193,12 +172,13 @@ fn centred_steps_do_not_allocate() {
             leg_lengths: [0.162; 6],
             ..Inputs::default()
         };
-        let before = counting::count();
-        for k in 0..1000u32 {
-            c.set_inputs(&inp);
-            let _ = c.outputs();
-            c.do_step(f64::from(k) * H, H).unwrap();
-        }
-        assert_eq!(counting::count(), before, "order {order}");
+        let ((), n) = alloc_counter::count(|| {
+            for k in 0..1000u32 {
+                c.set_inputs(&inp);
+                let _ = c.outputs();
+                c.do_step(f64::from(k) * H, H).unwrap();
+            }
+        });
+        assert_eq!(n, 0, "order {order}");
     }
 }

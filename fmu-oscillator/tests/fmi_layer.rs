@@ -611,13 +611,9 @@ fn terminate_then_reset(f: &Fmu, ver: Ver) {
     assert_eq!(f.get(&[X]).unwrap()[0], 1.0);
 }
 
-extern "C" {
-    #[link_name = "fmi2GetStatus"]
-    fn fmi2GetStatusRaw(c: *mut c_void, k: c_int, v: *mut c_int) -> c_int;
-}
 unsafe fn fmi2_get_status_unavailable(c: *mut c_void) -> c_int {
     let mut v = 0;
-    fmi2GetStatusRaw(c, 0, &mut v)
+    fmi2GetStatus(c, 0, &mut v)
 }
 
 #[test]

@@ -304,4 +304,26 @@ impl ModelDescription {
             .iter()
             .find(|u| u.value_reference == vr)
     }
+
+    /// The inputs, in description order.
+    pub fn inputs(&self) -> impl Iterator<Item = &ScalarVariable> {
+        self.variables
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+    }
+
+    /// The outputs, in description order.
+    pub fn outputs(&self) -> impl Iterator<Item = &ScalarVariable> {
+        self.variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+    }
+
+    /// Whether output `out` depends directly on input `inp` (direct feedthrough). An output
+    /// missing from the model structure, or listed without `dependencies`, depends on every
+    /// input (the standards' reading of an undeclared dependency).
+    #[must_use]
+    pub fn output_depends_on(&self, out: u32, inp: u32) -> bool {
+        self.output_unknown(out).is_none_or(|u| u.depends_on(inp))
+    }
 }

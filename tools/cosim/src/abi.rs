@@ -132,6 +132,36 @@ pub(crate) fn resolve(
     }
 }
 
+/// The calls whose C signatures agree in both standards (same fields in [`Fmi2`] and
+/// [`Fmi3`]), written once.
+macro_rules! same_in_both {
+    () => {
+        unsafe fn free_instance(&self, c: *mut c_void) {
+            (self.free_instance)(c);
+        }
+        unsafe fn exit_initialization_mode(&self, c: *mut c_void) -> c_int {
+            (self.exit_initialization_mode)(c)
+        }
+        unsafe fn terminate(&self, c: *mut c_void) -> c_int {
+            (self.terminate)(c)
+        }
+        unsafe fn reset(&self, c: *mut c_void) -> c_int {
+            (self.reset)(c)
+        }
+        unsafe fn get_state(&self, c: *mut c_void, state: &mut *mut c_void) -> Option<c_int> {
+            self.get_fmu_state.map(|f| f(c, state))
+        }
+        unsafe fn set_state(&self, c: *mut c_void, state: *mut c_void) -> Option<c_int> {
+            self.set_fmu_state.map(|f| f(c, state))
+        }
+        unsafe fn free_state(&self, c: *mut c_void, state: &mut *mut c_void) {
+            if let Some(f) = self.free_fmu_state {
+                f(c, state);
+            }
+        }
+    };
+}
+
 /// The FMI 2.0 functions cosim calls, checked present.
 struct Fmi2 {
     instantiate: fmi2::fmi2InstantiateTYPE,
@@ -249,6 +279,7 @@ impl Fmi2 {
 }
 
 impl Calls for Fmi2 {
+    same_in_both!();
     fn name(&self, call: Call) -> &'static str {
         match call {
             Call::Instantiate => "fmi2Instantiate",
@@ -299,9 +330,6 @@ impl Calls for Fmi2 {
         );
         Ok((c, Some(cb)))
     }
-    unsafe fn free_instance(&self, c: *mut c_void) {
-        (self.free_instance)(c);
-    }
     unsafe fn set_debug_logging(&self, c: *mut c_void, on: bool, cats: &[*const c_char]) -> c_int {
         (self.set_debug_logging)(c, c_int::from(on), cats.len(), cats.as_ptr())
     }
@@ -327,15 +355,6 @@ impl Calls for Fmi2 {
             (self.enter_initialization_mode)(c),
             Call::EnterInitializationMode,
         )
-    }
-    unsafe fn exit_initialization_mode(&self, c: *mut c_void) -> c_int {
-        (self.exit_initialization_mode)(c)
-    }
-    unsafe fn terminate(&self, c: *mut c_void) -> c_int {
-        (self.terminate)(c)
-    }
-    unsafe fn reset(&self, c: *mut c_void) -> c_int {
-        (self.reset)(c)
     }
     unsafe fn get_real(&self, c: *mut c_void, vrs: &[u32], out: &mut [f64]) -> c_int {
         (self.get_real)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
@@ -393,17 +412,6 @@ impl Calls for Fmi2 {
             }
         }
         Stepped { status, terminated }
-    }
-    unsafe fn get_state(&self, c: *mut c_void, state: &mut *mut c_void) -> Option<c_int> {
-        self.get_fmu_state.map(|f| f(c, state))
-    }
-    unsafe fn set_state(&self, c: *mut c_void, state: *mut c_void) -> Option<c_int> {
-        self.set_fmu_state.map(|f| f(c, state))
-    }
-    unsafe fn free_state(&self, c: *mut c_void, state: &mut *mut c_void) {
-        if let Some(f) = self.free_fmu_state {
-            f(c, state);
-        }
     }
 }
 
@@ -499,6 +507,7 @@ unsafe extern "C" fn log_message3(
 }
 
 impl Calls for Fmi3 {
+    same_in_both!();
     fn name(&self, call: Call) -> &'static str {
         match call {
             Call::Instantiate => "fmi3InstantiateCoSimulation",
@@ -545,9 +554,6 @@ impl Calls for Fmi3 {
         );
         Ok((c, None))
     }
-    unsafe fn free_instance(&self, c: *mut c_void) {
-        (self.free_instance)(c);
-    }
     unsafe fn set_debug_logging(&self, c: *mut c_void, on: bool, cats: &[*const c_char]) -> c_int {
         (self.set_debug_logging)(c, on, cats.len(), cats.as_ptr())
     }
@@ -567,15 +573,6 @@ impl Calls for Fmi3 {
             stop.unwrap_or(0.0),
         );
         (st, Call::EnterInitializationMode)
-    }
-    unsafe fn exit_initialization_mode(&self, c: *mut c_void) -> c_int {
-        (self.exit_initialization_mode)(c)
-    }
-    unsafe fn terminate(&self, c: *mut c_void) -> c_int {
-        (self.terminate)(c)
-    }
-    unsafe fn reset(&self, c: *mut c_void) -> c_int {
-        (self.reset)(c)
     }
     unsafe fn get_real(&self, c: *mut c_void, vrs: &[u32], out: &mut [f64]) -> c_int {
         (self.get_float64)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
@@ -627,16 +624,5 @@ impl Calls for Fmi3 {
             &mut last,
         );
         Stepped { status, terminated }
-    }
-    unsafe fn get_state(&self, c: *mut c_void, state: &mut *mut c_void) -> Option<c_int> {
-        self.get_fmu_state.map(|f| f(c, state))
-    }
-    unsafe fn set_state(&self, c: *mut c_void, state: *mut c_void) -> Option<c_int> {
-        self.set_fmu_state.map(|f| f(c, state))
-    }
-    unsafe fn free_state(&self, c: *mut c_void, state: &mut *mut c_void) {
-        if let Some(f) = self.free_fmu_state {
-            f(c, state);
-        }
     }
 }

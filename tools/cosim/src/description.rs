@@ -4,7 +4,7 @@
 //! it or loading its binary ([`Description`], what `cosim info` shows).
 
 use crate::error::{io_err, Error, Result};
-use model_description::{Causality, FmiVersion, ModelDescription, ScalarVariable, VarType};
+use model_description::{FmiVersion, ModelDescription, ScalarVariable, VarType};
 use std::path::Path;
 
 /// The family of a variable's values as the master moves them.
@@ -112,26 +112,17 @@ impl Description {
 
     /// Inputs of the model, in model-description order.
     pub fn inputs(&self) -> impl Iterator<Item = &ScalarVariable> {
-        self.md
-            .variables
-            .iter()
-            .filter(|v| v.causality == Causality::Input)
+        self.md.inputs()
     }
 
     /// Outputs of the model, in model-description order.
     pub fn outputs(&self) -> impl Iterator<Item = &ScalarVariable> {
-        self.md
-            .variables
-            .iter()
-            .filter(|v| v.causality == Causality::Output)
+        self.md.outputs()
     }
 
     /// Whether output `out` depends directly on input `inp` (undeclared: yes).
     #[must_use]
     pub fn output_depends_on(&self, out: u32, inp: u32) -> bool {
-        match self.md.output_unknown(out) {
-            None => true,
-            Some(u) => u.depends_on(inp),
-        }
+        self.md.output_depends_on(out, inp)
     }
 }

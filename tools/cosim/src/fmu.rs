@@ -7,7 +7,7 @@ use crate::description::parse_description;
 use crate::error::{chain, io_err, Error, Result};
 use crate::logging::{cstr_lossy, log_sink, status_name, LogEnv};
 use libloading::os::unix::{Library, RTLD_LOCAL, RTLD_NOW};
-use model_description::{Causality, FmiVersion, ModelDescription, ScalarVariable};
+use model_description::{FmiVersion, ModelDescription, ScalarVariable};
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::path::{Path, PathBuf};
 use std::ptr;
@@ -195,18 +195,12 @@ impl Fmu {
 
     /// Inputs of the model, in model-description order.
     pub fn inputs(&self) -> impl Iterator<Item = &ScalarVariable> {
-        self.md
-            .variables
-            .iter()
-            .filter(|v| v.causality == Causality::Input)
+        self.md.inputs()
     }
 
     /// Outputs of the model, in model-description order.
     pub fn outputs(&self) -> impl Iterator<Item = &ScalarVariable> {
-        self.md
-            .variables
-            .iter()
-            .filter(|v| v.causality == Causality::Output)
+        self.md.outputs()
     }
 
     /// Whether output `out` depends directly on input `inp` (direct feedthrough). An output
@@ -214,10 +208,7 @@ impl Fmu {
     /// inputs.
     #[must_use]
     pub fn output_depends_on(&self, out: u32, inp: u32) -> bool {
-        match self.md.output_unknown(out) {
-            None => true,
-            Some(u) => u.depends_on(inp),
-        }
+        self.md.output_depends_on(out, inp)
     }
 }
 
