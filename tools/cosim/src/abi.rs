@@ -5,7 +5,7 @@
 
 use crate::error::{Error, Result};
 use crate::ffi::{calloc, cosim_fmi2_logger, free};
-use fmi_abi::{fmi2, fmi3, require};
+use fmi_abi::{fmi2, fmi3};
 use model_description::FmiVersion;
 use std::ffi::{c_char, c_int, c_void, CStr};
 use std::ptr;
@@ -135,151 +135,110 @@ pub(crate) fn resolve(
 /// The calls whose C signatures agree in both standards (same fields in [`Fmi2`] and
 /// [`Fmi3`]), written once.
 macro_rules! same_in_both {
-    () => {
+    ($free:ident, $exit:ident, $term:ident, $reset:ident, $get:ident, $set:ident, $drop:ident) => {
         unsafe fn free_instance(&self, c: *mut c_void) {
-            (self.free_instance)(c);
+            if let Some(f) = self.f.$free {
+                f(c);
+            }
         }
         unsafe fn exit_initialization_mode(&self, c: *mut c_void) -> c_int {
-            (self.exit_initialization_mode)(c)
+            call!(self.f.$exit)(c)
         }
         unsafe fn terminate(&self, c: *mut c_void) -> c_int {
-            (self.terminate)(c)
+            call!(self.f.$term)(c)
         }
         unsafe fn reset(&self, c: *mut c_void) -> c_int {
-            (self.reset)(c)
+            call!(self.f.$reset)(c)
         }
         unsafe fn get_state(&self, c: *mut c_void, state: &mut *mut c_void) -> Option<c_int> {
-            self.get_fmu_state.map(|f| f(c, state))
+            self.f.$get.map(|f| f(c, state))
         }
         unsafe fn set_state(&self, c: *mut c_void, state: *mut c_void) -> Option<c_int> {
-            self.set_fmu_state.map(|f| f(c, state))
+            self.f.$set.map(|f| f(c, state))
         }
         unsafe fn free_state(&self, c: *mut c_void, state: &mut *mut c_void) {
-            if let Some(f) = self.free_fmu_state {
+            if let Some(f) = self.f.$drop {
                 f(c, state);
             }
         }
     };
 }
 
-/// The FMI 2.0 functions cosim calls, checked present.
-struct Fmi2 {
-    instantiate: fmi2::fmi2InstantiateTYPE,
-    free_instance: fmi2::fmi2FreeInstanceTYPE,
-    set_debug_logging: fmi2::fmi2SetDebugLoggingTYPE,
-    setup_experiment: fmi2::fmi2SetupExperimentTYPE,
-    enter_initialization_mode: fmi2::fmi2EnterInitializationModeTYPE,
-    exit_initialization_mode: fmi2::fmi2ExitInitializationModeTYPE,
-    terminate: fmi2::fmi2TerminateTYPE,
-    reset: fmi2::fmi2ResetTYPE,
-    get_real: fmi2::fmi2GetRealTYPE,
-    get_integer: fmi2::fmi2GetIntegerTYPE,
-    get_boolean: fmi2::fmi2GetBooleanTYPE,
-    get_string: fmi2::fmi2GetStringTYPE,
-    set_real: fmi2::fmi2SetRealTYPE,
-    set_integer: fmi2::fmi2SetIntegerTYPE,
-    set_boolean: fmi2::fmi2SetBooleanTYPE,
-    set_string: fmi2::fmi2SetStringTYPE,
-    do_step: fmi2::fmi2DoStepTYPE,
-    /// Optional: asked only after a Discard, for the terminated flag.
-    get_boolean_status: Option<fmi2::fmi2GetBooleanStatusTYPE>,
-    get_fmu_state: Option<fmi2::fmi2GetFMUstateTYPE>,
-    set_fmu_state: Option<fmi2::fmi2SetFMUstateTYPE>,
-    free_fmu_state: Option<fmi2::fmi2FreeFMUstateTYPE>,
-}
-
-/// `Some` entries of a table, or the first missing name.
-macro_rules! required {
-    ($f:ident, $($field:ident),*) => {
-        ($(require($f.$field, stringify!($field))?),*)
+/// A function checked present at load ([`check_present`]); were it absent after all, the
+/// call answers Error (status 3) instead of panicking across the importer.
+macro_rules! call {
+    ($s:ident . $f:ident . $sym:ident) => {
+        call!($s.$f.$sym, 3)
+    };
+    ($s:ident . $f:ident . $sym:ident, $error:expr) => {
+        match $s.$f.$sym {
+            Some(g) => g,
+            None => return $error,
+        }
     };
 }
 
-/// The FMU-state entries: each required when the description promises them.
-fn state_entry<T: Copy>(
-    f: Option<T>,
-    name: &'static str,
-    required: bool,
-) -> std::result::Result<Option<T>, fmi_abi::Missing> {
-    if required {
-        require(f, name).map(Some)
-    } else {
-        Ok(f)
+/// The first required function the library lacks, if any.
+fn check_present(
+    missing: &[&'static str],
+    required: &[&'static str],
+    state: &[&'static str],
+    state_required: bool,
+) -> std::result::Result<(), fmi_abi::Missing> {
+    let needed = required
+        .iter()
+        .chain(state.iter().filter(|_| state_required));
+    match needed.into_iter().find(|n| missing.contains(n)) {
+        Some(n) => Err(fmi_abi::Missing(n)),
+        None => Ok(()),
     }
 }
 
+/// The FMI 2.0 library: its table, checked at load for the functions cosim calls.
+struct Fmi2 {
+    f: fmi2::Functions,
+}
+
+/// What cosim calls in every FMI 2.0 FMU.
+const REQUIRED2: &[&str] = &[
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetDebugLogging",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2DoStep",
+];
+/// The FMU-state functions, required when the description declares `canGetAndSetFMUstate`.
+const STATE2: &[&str] = &["fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate"];
+
 impl Fmi2 {
     fn new(f: fmi2::Functions, state: bool) -> std::result::Result<Self, fmi_abi::Missing> {
-        let (
-            instantiate,
-            free_instance,
-            set_debug_logging,
-            setup_experiment,
-            enter,
-            exit,
-            terminate,
-            reset,
-        ) = required!(
-            f,
-            fmi2Instantiate,
-            fmi2FreeInstance,
-            fmi2SetDebugLogging,
-            fmi2SetupExperiment,
-            fmi2EnterInitializationMode,
-            fmi2ExitInitializationMode,
-            fmi2Terminate,
-            fmi2Reset
-        );
-        let (
-            get_real,
-            get_integer,
-            get_boolean,
-            get_string,
-            set_real,
-            set_integer,
-            set_boolean,
-            set_string,
-            do_step,
-        ) = required!(
-            f,
-            fmi2GetReal,
-            fmi2GetInteger,
-            fmi2GetBoolean,
-            fmi2GetString,
-            fmi2SetReal,
-            fmi2SetInteger,
-            fmi2SetBoolean,
-            fmi2SetString,
-            fmi2DoStep
-        );
-        Ok(Fmi2 {
-            instantiate,
-            free_instance,
-            set_debug_logging,
-            setup_experiment,
-            enter_initialization_mode: enter,
-            exit_initialization_mode: exit,
-            terminate,
-            reset,
-            get_real,
-            get_integer,
-            get_boolean,
-            get_string,
-            set_real,
-            set_integer,
-            set_boolean,
-            set_string,
-            do_step,
-            get_boolean_status: f.fmi2GetBooleanStatus,
-            get_fmu_state: state_entry(f.fmi2GetFMUstate, "fmi2GetFMUstate", state)?,
-            set_fmu_state: state_entry(f.fmi2SetFMUstate, "fmi2SetFMUstate", state)?,
-            free_fmu_state: state_entry(f.fmi2FreeFMUstate, "fmi2FreeFMUstate", state)?,
-        })
+        check_present(&f.missing().collect::<Vec<_>>(), REQUIRED2, STATE2, state)?;
+        Ok(Fmi2 { f })
     }
 }
 
 impl Calls for Fmi2 {
-    same_in_both!();
+    same_in_both!(
+        fmi2FreeInstance,
+        fmi2ExitInitializationMode,
+        fmi2Terminate,
+        fmi2Reset,
+        fmi2GetFMUstate,
+        fmi2SetFMUstate,
+        fmi2FreeFMUstate
+    );
     fn name(&self, call: Call) -> &'static str {
         match call {
             Call::Instantiate => "fmi2Instantiate",
@@ -319,7 +278,10 @@ impl Calls for Fmi2 {
             stepFinished: None,
             componentEnvironment: env,
         });
-        let c = (self.instantiate)(
+        let Some(instantiate) = self.f.fmi2Instantiate else {
+            return Err(Error::new("", "fmi2Instantiate", "missing function"));
+        };
+        let c = instantiate(
             name.as_ptr(),
             fmi2::fmi2CoSimulation,
             token.as_ptr(),
@@ -331,7 +293,7 @@ impl Calls for Fmi2 {
         Ok((c, Some(cb)))
     }
     unsafe fn set_debug_logging(&self, c: *mut c_void, on: bool, cats: &[*const c_char]) -> c_int {
-        (self.set_debug_logging)(c, c_int::from(on), cats.len(), cats.as_ptr())
+        call!(self.f.fmi2SetDebugLogging)(c, c_int::from(on), cats.len(), cats.as_ptr())
     }
     unsafe fn enter_initialization(
         &self,
@@ -340,7 +302,7 @@ impl Calls for Fmi2 {
         start: f64,
         stop: Option<f64>,
     ) -> (c_int, Call) {
-        let st = (self.setup_experiment)(
+        let st = call!(self.f.fmi2SetupExperiment, (3, Call::SetupExperiment))(
             c,
             c_int::from(tolerance.is_some()),
             tolerance.unwrap_or(0.0),
@@ -352,21 +314,24 @@ impl Calls for Fmi2 {
             return (st, Call::SetupExperiment);
         }
         (
-            (self.enter_initialization_mode)(c),
+            call!(
+                self.f.fmi2EnterInitializationMode,
+                (3, Call::EnterInitializationMode)
+            )(c),
             Call::EnterInitializationMode,
         )
     }
     unsafe fn get_real(&self, c: *mut c_void, vrs: &[u32], out: &mut [f64]) -> c_int {
-        (self.get_real)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        call!(self.f.fmi2GetReal)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
     }
     unsafe fn set_real(&self, c: *mut c_void, vrs: &[u32], vals: &[f64]) -> c_int {
-        (self.set_real)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr())
+        call!(self.f.fmi2SetReal)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr())
     }
     unsafe fn get_integer(&self, c: *mut c_void, vrs: &[u32], out: &mut [i32]) -> c_int {
-        (self.get_integer)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        call!(self.f.fmi2GetInteger)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
     }
     unsafe fn set_integer(&self, c: *mut c_void, vrs: &[u32], vals: &[i32]) -> c_int {
-        (self.set_integer)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr())
+        call!(self.f.fmi2SetInteger)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr())
     }
     unsafe fn get_boolean(
         &self,
@@ -376,7 +341,7 @@ impl Calls for Fmi2 {
         scratch: &mut [c_int],
     ) -> c_int {
         let n = vrs.len();
-        let st = (self.get_boolean)(c, vrs.as_ptr(), n, scratch.as_mut_ptr());
+        let st = call!(self.f.fmi2GetBoolean)(c, vrs.as_ptr(), n, scratch.as_mut_ptr());
         for (o, i) in out.iter_mut().zip(&scratch[..n]) {
             *o = *i != 0;
         }
@@ -393,20 +358,26 @@ impl Calls for Fmi2 {
         for (o, b) in scratch[..n].iter_mut().zip(vals) {
             *o = c_int::from(*b);
         }
-        (self.set_boolean)(c, vrs.as_ptr(), n, scratch.as_ptr())
+        call!(self.f.fmi2SetBoolean)(c, vrs.as_ptr(), n, scratch.as_ptr())
     }
     unsafe fn get_string(&self, c: *mut c_void, vr: u32, out: &mut *const c_char) -> c_int {
-        (self.get_string)(c, &vr, 1, out)
+        call!(self.f.fmi2GetString)(c, &vr, 1, out)
     }
     unsafe fn set_string(&self, c: *mut c_void, vr: u32, value: *const c_char) -> c_int {
-        (self.set_string)(c, &vr, 1, &value)
+        call!(self.f.fmi2SetString)(c, &vr, 1, &value)
     }
     unsafe fn do_step(&self, c: *mut c_void, t: f64, h: f64, no_set_prior: bool) -> Stepped {
-        let status = (self.do_step)(c, t, h, c_int::from(no_set_prior));
+        let status = call!(
+            self.f.fmi2DoStep,
+            Stepped {
+                status: 3,
+                terminated: false
+            }
+        )(c, t, h, c_int::from(no_set_prior));
         // A Discard may mean "terminated": FMI 2.0 says so through fmi2GetBooleanStatus.
         let mut terminated = false;
         if status == fmi2::fmi2Discard {
-            if let Some(gbs) = self.get_boolean_status {
+            if let Some(gbs) = self.f.fmi2GetBooleanStatus {
                 let mut term: c_int = 0;
                 terminated = gbs(c, fmi2::fmi2Terminated, &mut term) == fmi2::fmi2OK && term != 0;
             }
@@ -415,84 +386,37 @@ impl Calls for Fmi2 {
     }
 }
 
-/// The FMI 3.0 functions cosim calls, checked present.
+/// The FMI 3.0 library: its table, checked at load for the functions cosim calls.
 struct Fmi3 {
-    instantiate: fmi3::fmi3InstantiateCoSimulationTYPE,
-    free_instance: fmi3::fmi3FreeInstanceTYPE,
-    set_debug_logging: fmi3::fmi3SetDebugLoggingTYPE,
-    enter_initialization_mode: fmi3::fmi3EnterInitializationModeTYPE,
-    exit_initialization_mode: fmi3::fmi3ExitInitializationModeTYPE,
-    terminate: fmi3::fmi3TerminateTYPE,
-    reset: fmi3::fmi3ResetTYPE,
-    get_float64: fmi3::fmi3GetFloat64TYPE,
-    get_int32: fmi3::fmi3GetInt32TYPE,
-    get_boolean: fmi3::fmi3GetBooleanTYPE,
-    get_string: fmi3::fmi3GetStringTYPE,
-    set_float64: fmi3::fmi3SetFloat64TYPE,
-    set_int32: fmi3::fmi3SetInt32TYPE,
-    set_boolean: fmi3::fmi3SetBooleanTYPE,
-    set_string: fmi3::fmi3SetStringTYPE,
-    do_step: fmi3::fmi3DoStepTYPE,
-    get_fmu_state: Option<fmi3::fmi3GetFMUStateTYPE>,
-    set_fmu_state: Option<fmi3::fmi3SetFMUStateTYPE>,
-    free_fmu_state: Option<fmi3::fmi3FreeFMUStateTYPE>,
+    f: fmi3::Functions,
 }
+
+/// What cosim calls in every FMI 3.0 FMU.
+const REQUIRED3: &[&str] = &[
+    "fmi3InstantiateCoSimulation",
+    "fmi3FreeInstance",
+    "fmi3SetDebugLogging",
+    "fmi3EnterInitializationMode",
+    "fmi3ExitInitializationMode",
+    "fmi3Terminate",
+    "fmi3Reset",
+    "fmi3GetFloat64",
+    "fmi3GetInt32",
+    "fmi3GetBoolean",
+    "fmi3GetString",
+    "fmi3SetFloat64",
+    "fmi3SetInt32",
+    "fmi3SetBoolean",
+    "fmi3SetString",
+    "fmi3DoStep",
+];
+/// The FMU-state functions, required when the description declares `canGetAndSetFMUstate`.
+const STATE3: &[&str] = &["fmi3GetFMUState", "fmi3SetFMUState", "fmi3FreeFMUState"];
 
 impl Fmi3 {
     fn new(f: fmi3::Functions, state: bool) -> std::result::Result<Self, fmi_abi::Missing> {
-        let (instantiate, free_instance, set_debug_logging, enter, exit, terminate, reset) = required!(
-            f,
-            fmi3InstantiateCoSimulation,
-            fmi3FreeInstance,
-            fmi3SetDebugLogging,
-            fmi3EnterInitializationMode,
-            fmi3ExitInitializationMode,
-            fmi3Terminate,
-            fmi3Reset
-        );
-        let (
-            get_float64,
-            get_int32,
-            get_boolean,
-            get_string,
-            set_float64,
-            set_int32,
-            set_boolean,
-            set_string,
-            do_step,
-        ) = required!(
-            f,
-            fmi3GetFloat64,
-            fmi3GetInt32,
-            fmi3GetBoolean,
-            fmi3GetString,
-            fmi3SetFloat64,
-            fmi3SetInt32,
-            fmi3SetBoolean,
-            fmi3SetString,
-            fmi3DoStep
-        );
-        Ok(Fmi3 {
-            instantiate,
-            free_instance,
-            set_debug_logging,
-            enter_initialization_mode: enter,
-            exit_initialization_mode: exit,
-            terminate,
-            reset,
-            get_float64,
-            get_int32,
-            get_boolean,
-            get_string,
-            set_float64,
-            set_int32,
-            set_boolean,
-            set_string,
-            do_step,
-            get_fmu_state: state_entry(f.fmi3GetFMUState, "fmi3GetFMUState", state)?,
-            set_fmu_state: state_entry(f.fmi3SetFMUState, "fmi3SetFMUState", state)?,
-            free_fmu_state: state_entry(f.fmi3FreeFMUState, "fmi3FreeFMUState", state)?,
-        })
+        check_present(&f.missing().collect::<Vec<_>>(), REQUIRED3, STATE3, state)?;
+        Ok(Fmi3 { f })
     }
 }
 
@@ -507,7 +431,15 @@ unsafe extern "C" fn log_message3(
 }
 
 impl Calls for Fmi3 {
-    same_in_both!();
+    same_in_both!(
+        fmi3FreeInstance,
+        fmi3ExitInitializationMode,
+        fmi3Terminate,
+        fmi3Reset,
+        fmi3GetFMUState,
+        fmi3SetFMUState,
+        fmi3FreeFMUState
+    );
     fn name(&self, call: Call) -> &'static str {
         match call {
             Call::Instantiate => "fmi3InstantiateCoSimulation",
@@ -538,7 +470,14 @@ impl Calls for Fmi3 {
         logging_on: bool,
     ) -> Result<(*mut c_void, Option<Box<fmi2::fmi2CallbackFunctions>>)> {
         let path = std::ffi::CString::new(resources).unwrap_or_default();
-        let c = (self.instantiate)(
+        let Some(instantiate) = self.f.fmi3InstantiateCoSimulation else {
+            return Err(Error::new(
+                "",
+                "fmi3InstantiateCoSimulation",
+                "missing function",
+            ));
+        };
+        let c = instantiate(
             name.as_ptr(),
             token.as_ptr(),
             path.as_ptr(),
@@ -555,7 +494,7 @@ impl Calls for Fmi3 {
         Ok((c, None))
     }
     unsafe fn set_debug_logging(&self, c: *mut c_void, on: bool, cats: &[*const c_char]) -> c_int {
-        (self.set_debug_logging)(c, on, cats.len(), cats.as_ptr())
+        call!(self.f.fmi3SetDebugLogging)(c, on, cats.len(), cats.as_ptr())
     }
     unsafe fn enter_initialization(
         &self,
@@ -564,7 +503,10 @@ impl Calls for Fmi3 {
         start: f64,
         stop: Option<f64>,
     ) -> (c_int, Call) {
-        let st = (self.enter_initialization_mode)(
+        let st = call!(
+            self.f.fmi3EnterInitializationMode,
+            (3, Call::EnterInitializationMode)
+        )(
             c,
             tolerance.is_some(),
             tolerance.unwrap_or(0.0),
@@ -575,16 +517,16 @@ impl Calls for Fmi3 {
         (st, Call::EnterInitializationMode)
     }
     unsafe fn get_real(&self, c: *mut c_void, vrs: &[u32], out: &mut [f64]) -> c_int {
-        (self.get_float64)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
+        call!(self.f.fmi3GetFloat64)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
     }
     unsafe fn set_real(&self, c: *mut c_void, vrs: &[u32], vals: &[f64]) -> c_int {
-        (self.set_float64)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr(), vals.len())
+        call!(self.f.fmi3SetFloat64)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr(), vals.len())
     }
     unsafe fn get_integer(&self, c: *mut c_void, vrs: &[u32], out: &mut [i32]) -> c_int {
-        (self.get_int32)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
+        call!(self.f.fmi3GetInt32)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
     }
     unsafe fn set_integer(&self, c: *mut c_void, vrs: &[u32], vals: &[i32]) -> c_int {
-        (self.set_int32)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr(), vals.len())
+        call!(self.f.fmi3SetInt32)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr(), vals.len())
     }
     unsafe fn get_boolean(
         &self,
@@ -594,7 +536,7 @@ impl Calls for Fmi3 {
         _: &mut [c_int],
     ) -> c_int {
         // fmi3Boolean is C `bool`: no conversion.
-        (self.get_boolean)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
+        call!(self.f.fmi3GetBoolean)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
     }
     unsafe fn set_boolean(
         &self,
@@ -603,17 +545,23 @@ impl Calls for Fmi3 {
         vals: &[bool],
         _: &mut [c_int],
     ) -> c_int {
-        (self.set_boolean)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr(), vals.len())
+        call!(self.f.fmi3SetBoolean)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr(), vals.len())
     }
     unsafe fn get_string(&self, c: *mut c_void, vr: u32, out: &mut *const c_char) -> c_int {
-        (self.get_string)(c, &vr, 1, out, 1)
+        call!(self.f.fmi3GetString)(c, &vr, 1, out, 1)
     }
     unsafe fn set_string(&self, c: *mut c_void, vr: u32, value: *const c_char) -> c_int {
-        (self.set_string)(c, &vr, 1, &value, 1)
+        call!(self.f.fmi3SetString)(c, &vr, 1, &value, 1)
     }
     unsafe fn do_step(&self, c: *mut c_void, t: f64, h: f64, no_set_prior: bool) -> Stepped {
         let (mut event, mut terminated, mut early, mut last) = (false, false, false, 0.0);
-        let status = (self.do_step)(
+        let status = call!(
+            self.f.fmi3DoStep,
+            Stepped {
+                status: 3,
+                terminated: false
+            }
+        )(
             c,
             t,
             h,
