@@ -5,11 +5,14 @@
 //! Layer: test support, a dev-dependency only; imports nothing. Counting is per thread, so
 //! the other tests of a binary, which run on their own threads, do not disturb a count.
 //!
-//! ```ignore
+//! ```
 //! #[global_allocator]
 //! static A: alloc_counter::Counting = alloc_counter::Counting;
-//! let (_, n) = alloc_counter::count(|| step_many_times());
-//! assert_eq!(n, 0);
+//!
+//! let (v, n) = alloc_counter::count(|| vec![1u8; 16]);
+//! assert_eq!((v.len(), n), (16, 1));
+//! let (sum, n) = alloc_counter::count(|| v.iter().map(|&b| u32::from(b)).sum::<u32>());
+//! assert_eq!((sum, n), (16, 0));
 //! ```
 
 use std::alloc::{GlobalAlloc, Layout, System};

@@ -1,5 +1,5 @@
 """The fmpy co-simulation runner: the same algorithm, checks and CSV as the Rust master
-(tools/cosim/src/master.rs), on fmpy's FMU2Slave / FMU3Slave.
+(tools/cosim/src/master/), on fmpy's FMU2Slave / FMU3Slave.
 
 Exact semantics (those of the Rust master, mirrored step by step):
 
@@ -58,7 +58,7 @@ from .results import format_f64
 
 KMAX = 10
 #: error control counts time in ticks of h/2^(KMAX+1), so that the smallest step h/2^KMAX still
-#: has two whole half steps (as master.rs)
+#: has two whole half steps (as cosim's master/error_control.rs)
 TICK_BITS = KMAX + 1
 GAUSS_SEIDEL, JACOBI = "gauss-seidel", "jacobi"
 
@@ -126,7 +126,7 @@ class Summary:
 # ---------------------------------------------------------------- checks of the system
 
 def _settable(v) -> Optional[str]:
-    """None if the runner may set v before initialization, else why not (as master.rs)."""
+    """None if the runner may set v before initialization, else why not (as cosim's master/parameters.rs)."""
     c, var = v.causality, v.variability
     if c == "parameter" and var == "constant":
         return "is a constant"

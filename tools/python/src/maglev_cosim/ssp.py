@@ -1,5 +1,5 @@
 """SSP 1.0 system descriptions: `.ssp` archives and bare `.ssd` files with their `.ssv`
-parameter sets — the same reading rules as the Rust master (tools/cosim/src/ssp.rs).
+parameter sets — the same reading rules as the Rust master (tools/cosim/src/ssp/).
 
 Elements and attributes are matched on local names, so any namespace prefix (or none) works.
 
