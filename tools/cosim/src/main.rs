@@ -85,15 +85,16 @@ struct RunArgs {
     /// name of another FMU. Components are named after the models.
     #[arg(long = "fmu", conflicts_with = "system")]
     fmus: Vec<PathBuf>,
-    /// Stop time (default: the SSD's DefaultExperiment@stopTime).
+    /// Stop time (default: the SSD's DefaultExperiment@stopTime; with one --fmu, the FMU's).
     #[arg(long)]
     stop_time: Option<f64>,
     /// Start time (default: DefaultExperiment@startTime, else 0).
     #[arg(long)]
     start_time: Option<f64>,
-    /// Base communication step h.
+    /// Base communication step h (required for a system; with one --fmu, default: the FMU's
+    /// DefaultExperiment@stepSize).
     #[arg(long)]
-    step: f64,
+    step: Option<f64>,
     /// Result file: Parquet for a .parquet file, else CSV.
     #[arg(long, short)]
     output: PathBuf,
@@ -115,9 +116,10 @@ struct RunArgs {
     #[arg(long)]
     input_hold: bool,
     /// Error control by step doubling with FMU-state rollback, relative/absolute
-    /// tolerance TOL (steps h/2^k, k <= 10).
-    #[arg(long, value_name = "TOL")]
-    error_control: Option<f64>,
+    /// tolerance TOL (steps h/2^k, k <= 10); without TOL, with one --fmu, the FMU's
+    /// DefaultExperiment@tolerance.
+    #[arg(long, value_name = "TOL", num_args = 0..=1)]
+    error_control: Option<Option<f64>>,
     /// A component's own communication step, a multiple of the base step (repeat).
     #[arg(long = "component-step", value_name = "COMP=H")]
     component_steps: Vec<String>,
@@ -277,7 +279,11 @@ fn run_system(a: &RunArgs) -> Result<(), cosim::Error> {
             ))
         }
     };
-    let sum = cosim::run_description(&desc, &run_options(a)?, &a.output)?;
+    let (step, tolerance) = experiment_defaults(a, &desc)?;
+    let mut opts = run_options(a)?;
+    opts.step = step;
+    opts.error_control = tolerance;
+    let sum = cosim::run_description(&desc, &opts, &a.output)?;
     eprintln!("{}", summary_line(&sum, &a.output));
     Ok(())
 }
@@ -357,11 +363,70 @@ fn quick_wiring(
     Ok(s)
 }
 
+/// The step and the error-control tolerance of a run: the command line's, else (quick mode
+/// with one FMU) the FMU's `DefaultExperiment`; says on stderr which values it took from the
+/// FMU.
+fn experiment_defaults(
+    a: &RunArgs,
+    desc: &SystemDescription,
+) -> Result<(f64, Option<f64>), cosim::Error> {
+    let de = desc.fmu_experiment.clone().unwrap_or_default();
+    let from_fmu = |what: &str| {
+        cosim::Error::new(
+            "",
+            what,
+            format!(
+                "no value given{}",
+                if desc.fmu_experiment.is_some() {
+                    " and the FMU's DefaultExperiment has none"
+                } else {
+                    " (an FMU's DefaultExperiment supplies it only in quick mode with one --fmu)"
+                }
+            ),
+        )
+    };
+    let step = match a.step {
+        Some(h) => h,
+        None => de.step_size.ok_or_else(|| from_fmu("--step"))?,
+    };
+    let tolerance = match a.error_control {
+        Some(Some(tol)) => Some(tol),
+        Some(None) => Some(de.tolerance.ok_or_else(|| from_fmu("--error-control"))?),
+        None => None,
+    };
+    let f = model_description::format_f64;
+    let mut took = Vec::new();
+    if a.start_time.is_none() {
+        if let Some(t) = de.start_time {
+            took.push(format!("startTime = {}", f(t)));
+        }
+    }
+    if a.stop_time.is_none() {
+        if let Some(t) = de.stop_time {
+            took.push(format!("stopTime = {}", f(t)));
+        }
+    }
+    if a.step.is_none() {
+        took.push(format!("stepSize = {}", f(step)));
+    }
+    if let (Some(None), Some(tol)) = (a.error_control, tolerance) {
+        took.push(format!("tolerance = {}", f(tol)));
+    }
+    if !took.is_empty() {
+        eprintln!(
+            "cosim: from the FMU's DefaultExperiment: {} (the options --start-time, \
+             --stop-time, --step, --error-control TOL override)",
+            took.join(", ")
+        );
+    }
+    Ok((step, tolerance))
+}
+
 fn run_options(a: &RunArgs) -> Result<Options, cosim::Error> {
     let mut opts = Options {
         start_time: a.start_time,
         stop_time: a.stop_time,
-        step: a.step,
+        step: a.step.unwrap_or(1e-3),
         algorithm: match a.algorithm {
             Alg::GaussSeidel => Algorithm::GaussSeidel,
             Alg::Jacobi => Algorithm::Jacobi,
@@ -370,7 +435,7 @@ fn run_options(a: &RunArgs) -> Result<Options, cosim::Error> {
         output_interval: a.output_interval,
         input: a.input.clone(),
         input_hold: a.input_hold,
-        error_control: a.error_control,
+        error_control: a.error_control.flatten(),
         log: a.log.into(),
         progress: !a.quiet,
         ..Options::default()

@@ -9,7 +9,8 @@ use std::sync::Arc;
 impl SystemDescription {
     /// Quick mode: the FMUs connected by matching names (an input takes the output of the same
     /// name of another component). Components are named after the models (`_2`, `_3`, … for
-    /// repeats). An input name that two other components output is an error.
+    /// repeats). An input name that two other components output is an error. One FMU brings
+    /// its `DefaultExperiment` ([`SystemDescription::fmu_experiment`]).
     pub fn quick(paths: &[PathBuf]) -> Result<SystemDescription> {
         let mut fmus = Vec::new();
         for p in paths {
@@ -86,6 +87,12 @@ impl SystemDescription {
             .collect();
         d.connections = connections;
         d.start_time = start;
+        // One FMU is a complete experiment: it says how long and with which step (as fmpy and
+        // fmusim take it). Several FMUs' experiments need not agree: only the start is taken.
+        if let [f] = &fmus[..] {
+            d.fmu_experiment = f.md.default_experiment.clone();
+            d.stop_time = d.fmu_experiment.as_ref().and_then(|e| e.stop_time);
+        }
         d.loaded = Some(fmus);
         Ok(d)
     }

@@ -125,6 +125,10 @@ pub struct SystemDescription {
     pub parameters: Vec<ParameterValue>,
     pub start_time: Option<f64>,
     pub stop_time: Option<f64>,
+    /// Quick mode with one FMU: that FMU's `DefaultExperiment`, whose start and stop time are
+    /// the system's and whose step size and tolerance are the run's defaults (the command
+    /// line overrides each).
+    pub fmu_experiment: Option<model_description::DefaultExperiment>,
     /// Folder the sources are resolved against.
     pub base_dir: PathBuf,
     /// Resolved `.ssv` files (source as written, resolved path), for the packer.
@@ -148,6 +152,7 @@ impl SystemDescription {
             parameters: Vec::new(),
             start_time: None,
             stop_time: None,
+            fmu_experiment: None,
             base_dir: base_dir.to_path_buf(),
             parameter_sources: Vec::new(),
             archive: None,
