@@ -19,6 +19,13 @@ fn cosim(args: &[&str]) -> (bool, String) {
     )
 }
 
+/// `cosim run --fmu FMU -o OUT --quiet` with `extra` options.
+fn run_one(fmu: &str, out: &str, extra: &[&str]) -> (bool, String) {
+    let mut args = vec!["run", "--fmu", fmu, "-o", out, "--quiet"];
+    args.extend_from_slice(extra);
+    cosim(&args)
+}
+
 fn times(csv: &Path) -> Vec<f64> {
     let (_, rows) = read_csv(csv);
     rows.iter().map(|r| r[0]).collect()
@@ -34,7 +41,7 @@ fn one_fmu_runs_its_own_experiment_and_options_override_it() {
         let out = d.join("o.csv");
         let o = out.display().to_string();
 
-        let (ok, err) = cosim(&["run", "--fmu", &fmu, "-o", &o, "--quiet"]);
+        let (ok, err) = run_one(&fmu, &o, &[]);
         assert!(ok, "{err}");
         assert!(
             err.contains(
@@ -47,43 +54,23 @@ fn one_fmu_runs_its_own_experiment_and_options_override_it() {
         assert_eq!(*t.last().unwrap(), 1.0);
 
         // Options override; only what was not given is reported as taken.
-        let (ok, err) = cosim(&[
-            "run",
-            "--fmu",
-            &fmu,
-            "-o",
-            &o,
-            "--quiet",
-            "--stop-time",
-            "0.5",
-            "--step",
-            "0.05",
-        ]);
+        let (ok, err) = run_one(&fmu, &o, &["--stop-time", "0.5", "--step", "0.05"]);
         assert!(ok, "{err}");
         assert!(err.contains("DefaultExperiment: startTime = 0 ("), "{err}");
         let t = times(&out);
         assert_eq!((t.len(), *t.last().unwrap()), (11, 0.5));
 
         // Everything given: nothing taken, nothing said.
-        let (ok, err) = cosim(&[
-            "run",
-            "--fmu",
+        let (ok, err) = run_one(
             &fmu,
-            "-o",
             &o,
-            "--quiet",
-            "--start-time",
-            "0",
-            "--stop-time",
-            "0.1",
-            "--step",
-            "0.01",
-        ]);
+            &["--start-time", "0", "--stop-time", "0.1", "--step", "0.01"],
+        );
         assert!(ok, "{err}");
         assert!(!err.contains("DefaultExperiment"), "{err}");
 
         // --error-control without TOL needs the FMU's tolerance, which this one lacks.
-        let (ok, err) = cosim(&["run", "--fmu", &fmu, "-o", &o, "--quiet", "--error-control"]);
+        let (ok, err) = run_one(&fmu, &o, &["--error-control"]);
         assert!(!ok);
         assert!(
             err.contains(
@@ -104,7 +91,7 @@ fn the_fmus_tolerance_drives_error_control_without_a_value() {
         spec.xml = Some(md.to_xml(v).unwrap());
         let fmu = build(&d, &spec).display().to_string();
         let o = d.join("o.csv").display().to_string();
-        let (ok, err) = cosim(&["run", "--fmu", &fmu, "-o", &o, "--quiet", "--error-control"]);
+        let (ok, err) = run_one(&fmu, &o, &["--error-control"]);
         assert!(ok, "{err}");
         assert!(err.contains("stepSize = 0.01, tolerance = 1e-6"), "{err}");
     }
