@@ -1,6 +1,7 @@
 //! Time series for unconnected inputs, read from CSV.
 //!
-//! Format: a header `time,comp.var,...` then one row of numbers per time (Booleans may be
+//! Format: a header `time,comp.var,...` (with one FMU also `time,var,...`, the plain format of
+//! fmpy's and fmusim's input files) then one row of numbers per time (Booleans may be
 //! written `true`/`false`), times non-decreasing. Two rows with the same time make a jump: at
 //! that time and after it, the later row holds.
 //!

@@ -109,7 +109,8 @@ struct RunArgs {
     /// Output interval, a multiple of the step (default: the step).
     #[arg(long)]
     output_interval: Option<f64>,
-    /// CSV time series for unconnected inputs: header time,comp.var,...
+    /// CSV time series for unconnected inputs: header time,comp.var,... (with one FMU also
+    /// time,var,...)
     #[arg(long)]
     input: Option<PathBuf>,
     /// Hold Real CSV inputs (zero-order hold) instead of interpolating linearly.

@@ -90,13 +90,28 @@ impl CsvInputs {
     }
 
     /// The inputs a column feeds: those of a system input connector, or one unconnected
-    /// component input `comp.var`.
+    /// component input `comp.var`; with one component also its plain variable name (the
+    /// format fmpy and fmusim read), tried first, so that a name with dots stays whole.
     fn destinations(sys: &System, file: &str, name: &str) -> Result<Destinations> {
         if let Some((_, d)) = sys.system_inputs.iter().find(|(s, _)| s == name) {
             return Ok(d.clone());
         }
         let el = format!("column {name}");
-        let (c, v) = sys.lookup(name).map_err(|m| Error::new(file, &el, m))?;
+        let plain = match &sys.fmus[..] {
+            [f] => f.variable(name).map(|v| (0, v)),
+            _ => None,
+        };
+        let (c, v) = match plain {
+            Some(cv) => cv,
+            None => sys.lookup(name).map_err(|m| {
+                let hint = if sys.fmus.len() == 1 {
+                    format!(" (nor a variable of {})", sys.fmus[0].file)
+                } else {
+                    String::new()
+                };
+                Error::new(file, &el, format!("{m}{hint}"))
+            })?,
+        };
         if v.causality != Causality::Input {
             return Err(Error::new(
                 file,
