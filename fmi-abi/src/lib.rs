@@ -24,4 +24,4 @@ pub mod fmi2;
 pub mod fmi3;
 mod table;
 
-pub use table::{require, Missing};
+pub use table::Missing;

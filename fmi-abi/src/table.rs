@@ -52,6 +52,15 @@ macro_rules! declare_functions {
                 Functions { $( $name: Some(linked::$name as $fty), )* }
             }
 
+            /// `Ok` when the library exports every function named in `names`, else the first
+            /// one it lacks (a caller's list of what it will call).
+            pub fn require_all(&self, names: &[&'static str]) -> Result<(), $crate::Missing> {
+                match names.iter().find(|n| self.missing().any(|m| m == **n)) {
+                    Some(n) => Err($crate::Missing(n)),
+                    None => Ok(()),
+                }
+            }
+
             /// The names of the functions the library does not export.
             pub fn missing(&self) -> impl Iterator<Item = &'static str> + '_ {
                 [$( (stringify!($name), self.$name.is_none()), )*]
@@ -71,11 +80,3 @@ macro_rules! declare_functions {
     };
 }
 pub(crate) use declare_functions;
-
-/// `table.get(f, "name")`: the entry or [`Missing`].
-///
-/// # Errors
-/// [`Missing`] with the function's name when the entry is `None`.
-pub fn require<T: Copy>(entry: Option<T>, name: &'static str) -> Result<T, Missing> {
-    entry.ok_or(Missing(name))
-}

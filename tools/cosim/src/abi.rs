@@ -164,7 +164,7 @@ macro_rules! same_in_both {
     };
 }
 
-/// A function checked present at load ([`check_present`]); were it absent after all, the
+/// A function checked present at load (`Functions::require_all`); were it absent after all, the
 /// call answers Error (status 3) instead of panicking across the importer.
 macro_rules! call {
     ($s:ident . $f:ident . $sym:ident) => {
@@ -176,22 +176,6 @@ macro_rules! call {
             None => return $error,
         }
     };
-}
-
-/// The first required function the library lacks, if any.
-fn check_present(
-    missing: &[&'static str],
-    required: &[&'static str],
-    state: &[&'static str],
-    state_required: bool,
-) -> std::result::Result<(), fmi_abi::Missing> {
-    let needed = required
-        .iter()
-        .chain(state.iter().filter(|_| state_required));
-    match needed.into_iter().find(|n| missing.contains(n)) {
-        Some(n) => Err(fmi_abi::Missing(n)),
-        None => Ok(()),
-    }
 }
 
 /// The FMI 2.0 library: its table, checked at load for the functions cosim calls.
@@ -224,7 +208,10 @@ const STATE2: &[&str] = &["fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstat
 
 impl Fmi2 {
     fn new(f: fmi2::Functions, state: bool) -> std::result::Result<Self, fmi_abi::Missing> {
-        check_present(&f.missing().collect::<Vec<_>>(), REQUIRED2, STATE2, state)?;
+        f.require_all(REQUIRED2)?;
+        if state {
+            f.require_all(STATE2)?;
+        }
         Ok(Fmi2 { f })
     }
 }
@@ -415,7 +402,10 @@ const STATE3: &[&str] = &["fmi3GetFMUState", "fmi3SetFMUState", "fmi3FreeFMUStat
 
 impl Fmi3 {
     fn new(f: fmi3::Functions, state: bool) -> std::result::Result<Self, fmi_abi::Missing> {
-        check_present(&f.missing().collect::<Vec<_>>(), REQUIRED3, STATE3, state)?;
+        f.require_all(REQUIRED3)?;
+        if state {
+            f.require_all(STATE3)?;
+        }
         Ok(Fmi3 { f })
     }
 }
